@@ -1,0 +1,84 @@
+//! An instance: any shape placed in the world by a transform.
+
+use crate::{Aabb, Hit, Ray, Shape, Transform};
+use glam::Vec3;
+
+/// A shape modelled in its own frame and placed by `transform` (object → world).
+///
+/// Intersection takes the ray into object space by the inverse transform without
+/// renormalising its direction, so the hit's `t` needs no conversion; the normal
+/// returns by the inverse transpose. Shading (the caller's) stays in world space.
+///
+/// ```
+/// use lancer::{Instance, Ray, Shape, Sphere, Transform, glam::Vec3};
+/// // A unit sphere stretched into an ellipsoid with semi-axes (2, 1, 1) at x = 10.
+/// let t = Transform::scale(Vec3::new(2.0, 1.0, 1.0)).unwrap()
+///     .then(&Transform::translate(Vec3::new(10.0, 0.0, 0.0)));
+/// let e = Instance::new(Sphere::new(Vec3::ZERO, 1.0).unwrap(), t);
+/// let hit = e.intersect(&Ray::new(Vec3::ZERO, Vec3::X)).unwrap();
+/// assert!((hit.t - 8.0).abs() < 1e-5);
+/// assert!((hit.normal - -Vec3::X).length() < 1e-6);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance<S> {
+    shape: S,
+    transform: Transform,
+    bounds: Aabb,
+}
+
+impl<S: Shape> Instance<S> {
+    /// Places `shape` by `transform`.
+    pub fn new(shape: S, transform: Transform) -> Instance<S> {
+        let b = shape.bounds();
+        let bounds = if b.is_finite() {
+            b.transformed(transform.matrix())
+        } else if b.is_empty() {
+            Aabb::EMPTY
+        } else {
+            Aabb::INFINITE
+        };
+        Instance { shape, transform, bounds }
+    }
+
+    /// The shape in its own frame.
+    pub fn shape(&self) -> &S {
+        &self.shape
+    }
+
+    /// The object → world transform.
+    pub fn transform(&self) -> &Transform {
+        &self.transform
+    }
+
+    /// An object-space hit brought to world space: only the normal changes.
+    #[inline]
+    fn to_world(&self, mut hit: Hit) -> Hit {
+        hit.normal = self.transform.normal(hit.normal);
+        hit
+    }
+}
+
+impl<S: Shape> Shape for Instance<S> {
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let local = self.transform.ray_to_object(ray);
+        self.shape.intersect(&local).map(|h| self.to_world(h))
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.shape.occluded(&self.transform.ray_to_object(ray))
+    }
+
+    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+        let mut local = *hit;
+        local.normal = self.transform.normal_to_object(hit.normal);
+        self.transform.normal(self.shape.shading_normal(&local))
+    }
+
+    fn primitive_count(&self) -> u32 {
+        self.shape.primitive_count()
+    }
+}

@@ -1,0 +1,55 @@
+//! # lancer — a ray-tracing geometry kernel
+//!
+//! The routines a ray tracer stands on, each with its error stated and tested:
+//! camera rays as the classic lecture defines them, robust ray–shape intersection
+//! (the watertight triangle test, stable sphere and quadratic forms, a conservative
+//! slab test), reflection and refraction, transforms and instances.
+//!
+//! `#![no_std]` + `alloc` unless the `std` feature (on by default) is enabled; the
+//! `scene` feature (default) adds the TOML scene-file loader.
+//!
+//! ```
+//! use lancer::{Camera, Ray, Shape, Sphere, glam::Vec3};
+//! let cam = Camera::look_at(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y, 45.0, 8, 8).unwrap();
+//! let ball = Sphere::new(Vec3::ZERO, 1.0).unwrap();
+//! let hit = ball.intersect(&cam.ray(4, 4)).expect("the centre pixel sees the sphere");
+//! assert!(hit.t > 3.0 && hit.t < 3.1); // off-centre: a little beyond 3
+//! ```
+
+#![no_std]
+#![warn(missing_docs)]
+// `!(x >= 0.0)` is the deliberate NaN-rejecting idiom of numeric code.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+extern crate alloc;
+#[cfg(feature = "std")]
+extern crate std;
+
+pub use glam;
+
+pub mod float;
+pub mod io;
+pub mod numeric;
+pub mod optics;
+pub mod scene;
+
+mod aabb;
+mod basis;
+mod camera;
+mod hit;
+mod instance;
+mod ray;
+mod shape;
+mod transform;
+
+pub use aabb::{Aabb, SlabRay};
+pub use basis::orthonormal_basis;
+pub use camera::{Camera, CameraError};
+pub use hit::Hit;
+pub use instance::Instance;
+pub use ray::Ray;
+pub use shape::{
+    ConvexPolygon, Disk, FillRule, MeshError, Plane, Polygon, PolygonError, Shape, Sphere, Triangle, TriangleMesh,
+    WatertightRay,
+};
+pub use transform::Transform;

@@ -1,0 +1,56 @@
+//! Refraction by the Snell–Descartes law n₁ sin θ₁ = n₂ sin θ₂.
+
+use crate::float::sqrt;
+use glam::Vec3;
+
+/// sin²θ₂ = (n₁/n₂)²·(1 − cos²θ₁): the one quantity every function here uses to
+/// decide total internal reflection (TIR when it exceeds 1). `cos_i` may have
+/// either sign; only its magnitude matters. NaN inputs give NaN (no TIR, no light).
+#[inline]
+pub fn sin2_transmitted(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    let eta = n1 / n2;
+    eta * eta * (1.0 - cos_i * cos_i).max(0.0)
+}
+
+/// Whether light arriving at `cos_i` is totally reflected (needs n₁ > n₂).
+#[inline]
+pub fn total_internal_reflection(cos_i: f32, n1: f32, n2: f32) -> bool {
+    sin2_transmitted(cos_i, n1, n2) > 1.0
+}
+
+/// The refracted direction of unit `incident` through a surface of unit `normal`
+/// (either side), from index `n1` into `n2`; `None` on total internal reflection or
+/// for non-positive or non-finite indices.
+///
+/// t = η·i + (η·cos θ₁ − cos θ₂)·n with η = n₁/n₂ and n facing the incident side
+/// (pbrt-v4 §9.3). The result is unit and coplanar with `incident` and `normal`.
+///
+/// ```
+/// use lancer::{optics::refract, glam::Vec3};
+/// // Normal incidence goes straight through.
+/// let t = refract(-Vec3::Y, Vec3::Y, 1.0, 1.5).unwrap();
+/// assert!((t + Vec3::Y).length() < 1e-6);
+/// // Grazing from glass into air: total internal reflection.
+/// let grazing = Vec3::new(1.0, -0.1, 0.0).normalize();
+/// assert!(refract(grazing, Vec3::Y, 1.5, 1.0).is_none());
+/// ```
+#[inline]
+pub fn refract(incident: Vec3, normal: Vec3, n1: f32, n2: f32) -> Option<Vec3> {
+    if !(n1 > 0.0 && n2 > 0.0 && n1.is_finite() && n2.is_finite()) {
+        return None;
+    }
+    let mut cos_i = -incident.dot(normal);
+    let mut n = normal;
+    if cos_i < 0.0 {
+        // The normal faces away from the incident side: flip it.
+        cos_i = -cos_i;
+        n = -n;
+    }
+    let sin2_t = sin2_transmitted(cos_i, n1, n2);
+    if !(sin2_t <= 1.0) {
+        return None;
+    }
+    let cos_t = sqrt(1.0 - sin2_t);
+    let eta = n1 / n2;
+    Some(incident * eta + n * (eta * cos_i - cos_t))
+}

@@ -1,0 +1,103 @@
+//! The ray: R(t) = origin + t·dir for t in the open interval (t_min, t_max).
+
+use glam::Vec3;
+
+/// A ray with a parametric interval. `dir` need not be unit length: `t` is measured
+/// in units of `dir`, exactly as in the ray file format (design.md), so a transform
+/// that does not renormalise `dir` leaves every `t` unchanged.
+///
+/// A hit counts when `t_min < t < t_max` (open at both ends, as the occlusion file
+/// format states); `t_max` may be `+∞`.
+///
+/// The field order is the 32-byte record of the ray file: `ox oy oz t_min dx dy dz
+/// t_max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Ray {
+    /// Where the ray starts (t = 0).
+    pub origin: Vec3,
+    /// Lower end of the valid interval (exclusive).
+    pub t_min: f32,
+    /// Direction, any non-zero length.
+    pub dir: Vec3,
+    /// Upper end of the valid interval (exclusive), possibly +∞.
+    pub t_max: f32,
+}
+
+impl Ray {
+    /// A ray over (0, +∞).
+    ///
+    /// ```
+    /// use lancer::{Ray, glam::Vec3};
+    /// let r = Ray::new(Vec3::ZERO, Vec3::new(0.0, 0.0, -2.0));
+    /// assert_eq!(r.at(0.5), Vec3::new(0.0, 0.0, -1.0));
+    /// ```
+    #[inline]
+    pub fn new(origin: Vec3, dir: Vec3) -> Ray {
+        Ray { origin, t_min: 0.0, dir, t_max: f32::INFINITY }
+    }
+
+    /// A ray over (t_min, t_max).
+    #[inline]
+    pub fn with_interval(origin: Vec3, dir: Vec3, t_min: f32, t_max: f32) -> Ray {
+        Ray { origin, t_min, dir, t_max }
+    }
+
+    /// The segment from `from` to `to`, open at both ends (t in (0, 1)): the shadow
+    /// ray's form.
+    #[inline]
+    pub fn segment(from: Vec3, to: Vec3) -> Ray {
+        Ray { origin: from, t_min: 0.0, dir: to - from, t_max: 1.0 }
+    }
+
+    /// The point at parameter `t` (rounded: one multiply-add per coordinate).
+    #[inline]
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + self.dir * t
+    }
+
+    /// Whether `t` lies in the open interval (t_min, t_max). NaN never does.
+    #[inline(always)]
+    pub fn contains(&self, t: f32) -> bool {
+        t > self.t_min && t < self.t_max
+    }
+
+    /// Whether any hit is possible: finite origin and direction, a non-zero
+    /// direction and a non-empty interval. Every intersection routine answers a miss
+    /// for a ray that is not (the non-finite input policy).
+    #[inline]
+    pub fn is_valid(&self) -> bool {
+        self.origin.is_finite()
+            && self.dir.is_finite()
+            && self.dir != Vec3::ZERO
+            && self.t_min < self.t_max
+            && !self.t_min.is_nan()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_is_the_ray_record() {
+        assert_eq!(core::mem::size_of::<Ray>(), 32);
+        assert_eq!(core::mem::offset_of!(Ray, t_min), 12);
+        assert_eq!(core::mem::offset_of!(Ray, dir), 16);
+        assert_eq!(core::mem::offset_of!(Ray, t_max), 28);
+    }
+
+    #[test]
+    fn validity() {
+        let o = Vec3::ZERO;
+        assert!(Ray::new(o, Vec3::X).is_valid());
+        assert!(!Ray::new(o, Vec3::ZERO).is_valid());
+        assert!(!Ray::new(Vec3::splat(f32::NAN), Vec3::X).is_valid());
+        assert!(!Ray::new(o, Vec3::new(f32::INFINITY, 0.0, 0.0)).is_valid());
+        assert!(!Ray::with_interval(o, Vec3::X, 1.0, 1.0).is_valid());
+        assert!(!Ray::with_interval(o, Vec3::X, f32::NAN, 1.0).is_valid());
+        assert!(Ray::with_interval(o, Vec3::X, f32::NEG_INFINITY, f32::INFINITY).is_valid());
+        assert!(!Ray::new(o, Vec3::X).contains(f32::NAN));
+        assert!(!Ray::new(o, Vec3::X).contains(0.0));
+    }
+}

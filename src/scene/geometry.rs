@@ -1,0 +1,65 @@
+//! The closed set of shapes a scene holds, dispatched by `match` (no vtable in the
+//! inner loop, and `Clone` for free).
+
+use crate::{Aabb, ConvexPolygon, Disk, Hit, Instance, Plane, Polygon, Ray, Shape, Sphere, Triangle, TriangleMesh};
+use alloc::boxed::Box;
+use alloc::sync::Arc;
+use glam::Vec3;
+
+/// Any shape of the kernel, or one of them under a transform.
+#[derive(Clone, Debug)]
+pub enum Geometry {
+    /// A sphere.
+    Sphere(Sphere),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A disk.
+    Disk(Disk),
+    /// A single triangle.
+    Triangle(Triangle),
+    /// A convex polygon.
+    ConvexPolygon(ConvexPolygon),
+    /// A general polygon.
+    Polygon(Polygon),
+    /// A triangle mesh, shared (instancing the same mesh costs no copy).
+    Mesh(Arc<TriangleMesh>),
+    /// A shape placed by a transform.
+    Instance(Box<Instance<Geometry>>),
+}
+
+macro_rules! dispatch {
+    ($self:ident, $s:ident => $e:expr) => {
+        match $self {
+            Geometry::Sphere($s) => $e,
+            Geometry::Plane($s) => $e,
+            Geometry::Disk($s) => $e,
+            Geometry::Triangle($s) => $e,
+            Geometry::ConvexPolygon($s) => $e,
+            Geometry::Polygon($s) => $e,
+            Geometry::Mesh($s) => $e,
+            Geometry::Instance($s) => $e,
+        }
+    };
+}
+
+impl Shape for Geometry {
+    fn bounds(&self) -> Aabb {
+        dispatch!(self, s => s.bounds())
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        dispatch!(self, s => s.intersect(ray))
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        dispatch!(self, s => s.occluded(ray))
+    }
+
+    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+        dispatch!(self, s => s.shading_normal(hit))
+    }
+
+    fn primitive_count(&self) -> u32 {
+        dispatch!(self, s => s.primitive_count())
+    }
+}

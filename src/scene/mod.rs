@@ -1,0 +1,98 @@
+//! Scenes: objects in order, each taking a contiguous range of primitive ids.
+//!
+//! Primitive ids follow the objects in file order; a mesh takes as many ids as it
+//! has triangles, in its own order (design.md). The scene answers queries by brute
+//! force over its objects; the accelerators answer the same queries faster.
+
+#[cfg(feature = "scene")]
+mod file;
+mod geometry;
+
+#[cfg(feature = "scene")]
+pub use file::{load_scene, load_scene_or_mesh, parse_scene};
+pub use geometry::Geometry;
+
+use crate::{Aabb, Hit, Ray, Shape};
+use alloc::vec::Vec;
+use glam::Vec3;
+
+/// Objects with their primitive-id ranges.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    objects: Vec<Geometry>,
+    /// `first_prim[k]` is object k's first id; one more entry holds the total.
+    first_prim: Vec<u32>,
+    bounds: Aabb,
+}
+
+impl Scene {
+    /// The empty scene.
+    pub fn new() -> Scene {
+        Scene { objects: Vec::new(), first_prim: alloc::vec![0], bounds: Aabb::EMPTY }
+    }
+
+    /// Appends an object; its ids follow those already in the scene.
+    pub fn push(&mut self, object: Geometry) {
+        if self.first_prim.is_empty() {
+            self.first_prim.push(0);
+        }
+        let next = self.primitive_count().saturating_add(object.primitive_count());
+        self.bounds = self.bounds.union(object.bounds());
+        self.objects.push(object);
+        self.first_prim.push(next);
+    }
+
+    /// The objects, in order.
+    pub fn objects(&self) -> &[Geometry] {
+        &self.objects
+    }
+
+    /// The first primitive id of object `k`.
+    pub fn first_prim(&self, k: usize) -> u32 {
+        self.first_prim[k]
+    }
+
+    /// The object holding primitive `prim` and the primitive's number within it.
+    pub fn locate(&self, prim: u32) -> Option<(usize, u32)> {
+        if prim >= self.primitive_count() {
+            return None;
+        }
+        // The last object whose first id is ≤ prim (objects with no ids are skipped).
+        let k = self.first_prim.partition_point(|&f| f <= prim) - 1;
+        Some((k, prim - self.first_prim[k]))
+    }
+}
+
+impl Shape for Scene {
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let mut r = *ray;
+        let mut best = None;
+        for (k, object) in self.objects.iter().enumerate() {
+            if let Some(mut h) = object.intersect(&r) {
+                h.prim += self.first_prim[k];
+                r.t_max = h.t;
+                best = Some(h);
+            }
+        }
+        best
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.objects.iter().any(|o| o.occluded(ray))
+    }
+
+    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+        match self.locate(hit.prim) {
+            Some((k, local)) => self.objects[k].shading_normal(&Hit { prim: local, ..*hit }),
+            None => hit.normal,
+        }
+    }
+
+    fn primitive_count(&self) -> u32 {
+        self.first_prim.last().copied().unwrap_or(0)
+    }
+}

@@ -1,0 +1,70 @@
+//! The disk: a plane hit inside a radius.
+
+use super::Shape;
+use super::planar::ray_plane_t;
+use crate::float::{atan2, sqrt};
+use crate::{Aabb, Hit, Ray};
+use glam::Vec3;
+
+/// The disk of `radius` around `center` in the plane of unit `normal`.
+///
+/// Surface parameters (pbrt's): `u` = distance from the centre / radius in [0, 1],
+/// `v` = angle around the normal / 2π in [0, 1), measured from the tangent of
+/// [`crate::orthonormal_basis`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disk {
+    center: Vec3,
+    normal: Vec3,
+    radius: f32,
+}
+
+impl Disk {
+    /// `None` unless the normal is non-zero, the radius positive and all finite.
+    pub fn new(center: Vec3, normal: Vec3, radius: f32) -> Option<Disk> {
+        let normal = normal.try_normalize()?;
+        (center.is_finite() && radius.is_finite() && radius > 0.0).then_some(Disk { center, normal, radius })
+    }
+
+    /// Half the disk's extent along each axis: r·√(1 − n_a²).
+    fn half_extent(&self) -> Vec3 {
+        let n2 = self.normal * self.normal;
+        Vec3::new(sqrt((1.0 - n2.x).max(0.0)), sqrt((1.0 - n2.y).max(0.0)), sqrt((1.0 - n2.z).max(0.0))) * self.radius
+    }
+
+    fn hit_t(&self, ray: &Ray) -> Option<(f32, Vec3)> {
+        let t = ray_plane_t(ray, self.center, self.normal)?;
+        let rel = ray.at(t) - self.center;
+        // Project out the normal component left by rounding before the radius test.
+        let rel = rel - self.normal * rel.dot(self.normal);
+        (rel.length_squared() <= self.radius * self.radius).then_some((t, rel))
+    }
+}
+
+impl Shape for Disk {
+    fn bounds(&self) -> Aabb {
+        // Pad by a few ulps of the extent so that rounded hit points stay inside.
+        let h = self.half_extent() * (1.0 + 4.0 * f32::EPSILON) + self.center.abs() * (4.0 * f32::EPSILON);
+        Aabb { min: self.center - h, max: self.center + h }
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let (t, rel) = self.hit_t(ray)?;
+        let (tan, bit) = crate::orthonormal_basis(self.normal);
+        let mut phi = atan2(rel.dot(bit), rel.dot(tan));
+        if phi < 0.0 {
+            phi += core::f32::consts::TAU;
+        }
+        let u = (rel.length() / self.radius).min(1.0);
+        Some(Hit {
+            t,
+            prim: 0,
+            u,
+            v: (phi / core::f32::consts::TAU).min(1.0 - f32::EPSILON / 2.0),
+            normal: self.normal,
+        })
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.hit_t(ray).is_some()
+    }
+}

@@ -1,0 +1,81 @@
+//! Shapes: one trait, one file per shape.
+//!
+//! Every shape answers the same four questions: its bounds, the closest hit in a
+//! ray's open interval (t_min, t_max), whether *any* hit exists there (the shadow
+//! ray's query, which may stop early), and the shading normal at a hit. The tests
+//! hold every implementation to the same invariants (`tests/shape_invariants.rs`).
+
+mod convex_polygon;
+mod disk;
+mod mesh;
+mod plane;
+mod polygon;
+mod sphere;
+mod triangle;
+
+pub use convex_polygon::{ConvexPolygon, PolygonError};
+pub use disk::Disk;
+pub use mesh::{MeshError, TriangleMesh};
+pub use plane::Plane;
+pub use polygon::{FillRule, Polygon};
+pub use sphere::Sphere;
+pub use triangle::{Triangle, WatertightRay};
+
+pub(crate) mod planar;
+
+use crate::{Aabb, Hit, Ray};
+use alloc::boxed::Box;
+use alloc::sync::Arc;
+use glam::Vec3;
+
+/// A surface that rays can hit.
+///
+/// Contract, for every implementation:
+/// - `intersect` returns the hit of smallest `t` with `ray.t_min < t < ray.t_max`, or
+///   `None`; `t` is finite, `normal` is unit length, and `prim < primitive_count()`.
+/// - `occluded(ray) == intersect(ray).is_some()`, but may stop at the first hit.
+/// - An invalid ray ([`Ray::is_valid`]: NaN, infinite or zero direction, empty
+///   interval) is a miss, never a panic or a NaN hit.
+/// - `bounds` contains every point `intersect` can report (conservatively).
+pub trait Shape {
+    /// A box containing the whole surface (may be infinite, e.g. a plane).
+    fn bounds(&self) -> Aabb;
+
+    /// The closest hit in the ray's open interval.
+    fn intersect(&self, ray: &Ray) -> Option<Hit>;
+
+    /// Whether any hit lies in the ray's open interval.
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.intersect(ray).is_some()
+    }
+
+    /// The unit shading normal at a hit this shape returned: the geometric normal
+    /// unless the shape interpolates one (meshes with vertex normals).
+    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+        hit.normal
+    }
+
+    /// How many primitive ids this shape uses (`Hit::prim` is below it).
+    fn primitive_count(&self) -> u32 {
+        1
+    }
+}
+
+macro_rules! forward_shape {
+    ($($ptr:ty),*) => {$(
+        impl<S: Shape + ?Sized> Shape for $ptr {
+            #[inline]
+            fn bounds(&self) -> Aabb { (**self).bounds() }
+            #[inline]
+            fn intersect(&self, ray: &Ray) -> Option<Hit> { (**self).intersect(ray) }
+            #[inline]
+            fn occluded(&self, ray: &Ray) -> bool { (**self).occluded(ray) }
+            #[inline]
+            fn shading_normal(&self, hit: &Hit) -> Vec3 { (**self).shading_normal(hit) }
+            #[inline]
+            fn primitive_count(&self) -> u32 { (**self).primitive_count() }
+        }
+    )*};
+}
+
+forward_shape!(&S, Box<S>, Arc<S>);

@@ -1,0 +1,72 @@
+//! The infinite plane.
+
+use super::Shape;
+use super::planar::ray_plane_t;
+use crate::{Aabb, Hit, Ray, orthonormal_basis};
+use glam::Vec3;
+
+/// The plane through `point` with unit normal `normal`.
+///
+/// Surface parameters: `(u, v)` are the coordinates of the hit point in the plane's
+/// tangent frame ([`orthonormal_basis`] of the normal) relative to `point`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane {
+    point: Vec3,
+    normal: Vec3,
+    tangent: Vec3,
+    bitangent: Vec3,
+}
+
+impl Plane {
+    /// The plane through `point` with normal `normal` (normalised here). `None` if
+    /// the normal is zero or anything is not finite.
+    ///
+    /// ```
+    /// use lancer::{Plane, Ray, Shape, glam::Vec3};
+    /// let floor = Plane::new(Vec3::ZERO, Vec3::Y).unwrap();
+    /// let hit = floor.intersect(&Ray::new(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y)).unwrap();
+    /// assert_eq!(hit.t, 2.0);
+    /// ```
+    pub fn new(point: Vec3, normal: Vec3) -> Option<Plane> {
+        let normal = normal.try_normalize()?;
+        if !point.is_finite() {
+            return None;
+        }
+        let (tangent, bitangent) = orthonormal_basis(normal);
+        Some(Plane { point, normal, tangent, bitangent })
+    }
+
+    /// A point of the plane.
+    pub fn point(&self) -> Vec3 {
+        self.point
+    }
+
+    /// The unit normal.
+    pub fn normal(&self) -> Vec3 {
+        self.normal
+    }
+}
+
+impl Shape for Plane {
+    fn bounds(&self) -> Aabb {
+        // Axis-aligned planes have a flat box; all others fill space.
+        let mut b = Aabb::INFINITE;
+        for axis in 0..3 {
+            if self.normal[axis].abs() == 1.0 {
+                b.min[axis] = self.point[axis];
+                b.max[axis] = self.point[axis];
+            }
+        }
+        b
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let t = ray_plane_t(ray, self.point, self.normal)?;
+        let rel = ray.at(t) - self.point;
+        Some(Hit { t, prim: 0, u: rel.dot(self.tangent), v: rel.dot(self.bitangent), normal: self.normal })
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        ray_plane_t(ray, self.point, self.normal).is_some()
+    }
+}

@@ -1,0 +1,108 @@
+//! The sphere, with the numerically stable forms of Haines, Günther & Akenine-Möller,
+//! "Precision Improvements for Ray/Sphere Intersection" (Ray Tracing Gems, ch. 7).
+
+use super::Shape;
+use crate::float::{acos, atan2, sqrt};
+use crate::{Aabb, Hit, Ray};
+use glam::Vec3;
+
+/// The sphere of `radius` around `center`.
+///
+/// Surface parameters: `u` = φ/2π with φ = atan2(z, x) about the +y axis, in [0, 1);
+/// `v` = θ/π with θ the angle from +y, in [0, 1]. Normals point outward.
+///
+/// # Error bound
+///
+/// With f = o − c, the discriminant is formed from the perpendicular offset
+/// l = f − (f·d / d·d)·d, i.e. Δ = d·d·(r² − l·l), instead of (f·d)² − d·d·(f·f − r²):
+/// the latter cancels catastrophically when |f| ≫ r, the former only loses
+/// the rounding of l, ≈ γ(4)·|f|. So the f32 kernel never misses a ray whose exact
+/// perpendicular distance is below r − 8u·|f| (tested to |f|/r = 1e5 in
+/// `tests/sphere.rs`), and the hit point o + t·d lies within
+/// 16u·(|o − c| + r) of the sphere (u = 2⁻²⁴), measured in f64 by the same test.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre.
+    pub center: Vec3,
+    /// Radius (positive).
+    pub radius: f32,
+}
+
+impl Sphere {
+    /// `None` unless `radius > 0` and everything is finite.
+    ///
+    /// ```
+    /// use lancer::{Ray, Shape, Sphere, glam::Vec3};
+    /// let s = Sphere::new(Vec3::ZERO, 1.0).unwrap();
+    /// let hit = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z)).unwrap();
+    /// assert_eq!(hit.t, 4.0);
+    /// assert_eq!(hit.normal, Vec3::Z);
+    /// ```
+    pub fn new(center: Vec3, radius: f32) -> Option<Sphere> {
+        (center.is_finite() && radius.is_finite() && radius > 0.0).then_some(Sphere { center, radius })
+    }
+
+    /// Both roots `t0 ≤ t1` of the ray's quadratic, unclipped, or `None`.
+    #[inline]
+    pub fn roots(&self, ray: &Ray) -> Option<(f32, f32)> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let f = ray.origin - self.center;
+        let d = ray.dir;
+        let a = d.length_squared();
+        let h = f.dot(d); // half of b
+        // RT Gems eq. 7.5: the perpendicular offset of the centre from the ray line.
+        let l = f - d * (h / a);
+        let r2 = self.radius * self.radius;
+        let discrim = a * (r2 - l.length_squared());
+        if !(discrim >= 0.0) || !discrim.is_finite() || !a.is_finite() {
+            return None;
+        }
+        // RT Gems eq. 7.7: q-form, no subtraction of nearly equal values.
+        let c = f.length_squared() - r2;
+        let q = -(h + sqrt(discrim).copysign(h));
+        if q == 0.0 {
+            return Some((0.0, 0.0));
+        }
+        let (t0, t1) = (c / q, q / a);
+        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+    }
+
+    #[inline]
+    fn first_t(&self, ray: &Ray) -> Option<f32> {
+        let (t0, t1) = self.roots(ray)?;
+        if ray.contains(t0) {
+            Some(t0)
+        } else if ray.contains(t1) {
+            Some(t1)
+        } else {
+            None
+        }
+    }
+}
+
+impl Shape for Sphere {
+    fn bounds(&self) -> Aabb {
+        // The hit-point error bound above, so that reported points stay inside.
+        let pad = self.radius * (1.0 + 16.0 * f32::EPSILON) + self.center.abs().max_element() * 16.0 * f32::EPSILON;
+        Aabb { min: self.center - Vec3::splat(pad), max: self.center + Vec3::splat(pad) }
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let t = self.first_t(ray)?;
+        let rel = (ray.origin - self.center) + ray.dir * t;
+        let normal = rel.try_normalize().unwrap_or(Vec3::Y);
+        let mut phi = atan2(normal.z, normal.x);
+        if phi < 0.0 {
+            phi += core::f32::consts::TAU;
+        }
+        let u = (phi / core::f32::consts::TAU).min(1.0 - f32::EPSILON / 2.0);
+        let v = acos(normal.y.clamp(-1.0, 1.0)) / core::f32::consts::PI;
+        Some(Hit { t, prim: 0, u, v, normal })
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.first_t(ray).is_some()
+    }
+}

@@ -1,0 +1,161 @@
+//! The triangle, with the watertight test of Woop, Benthin & Wald, "Watertight
+//! Ray/Triangle Intersection" (JCGT 2013).
+//!
+//! The ray is mapped to a space where it is the +z axis from the origin (a
+//! permutation and a shear, computed once per ray); the triangle's vertices are
+//! sheared the same way and the hit is decided by the signs of three 2D edge
+//! functions. A shared edge gives both triangles exactly opposite edge functions
+//! (the same products subtracted in the other order), so a ray through an edge or a
+//! vertex cannot slip between two triangles; edge functions that round to exactly 0
+//! are recomputed in f64, where the products are exact.
+
+use super::Shape;
+use crate::{Aabb, Hit, Ray};
+use glam::{DVec3, Vec3};
+
+/// A ray prepared for the watertight test: the axis permutation and the shear.
+#[derive(Clone, Copy, Debug)]
+pub struct WatertightRay {
+    origin: Vec3,
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    sx: f32,
+    sy: f32,
+    sz: f32,
+    /// Interval of the original ray.
+    pub t_min: f32,
+    /// Interval of the original ray.
+    pub t_max: f32,
+}
+
+impl WatertightRay {
+    /// Prepares `ray`; `None` for an invalid ray ([`Ray::is_valid`]).
+    #[inline]
+    pub fn new(ray: &Ray) -> Option<WatertightRay> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let d = ray.dir;
+        let a = d.abs();
+        // kz: the dimension where the direction is largest.
+        let kz = if a.x > a.y {
+            if a.x > a.z { 0 } else { 2 }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        // Swap to keep the winding when the ray goes towards −z.
+        if d[kz] < 0.0 {
+            core::mem::swap(&mut kx, &mut ky);
+        }
+        let sz = 1.0 / d[kz];
+        Some(WatertightRay {
+            origin: ray.origin,
+            kx,
+            ky,
+            kz,
+            sx: d[kx] * sz,
+            sy: d[ky] * sz,
+            sz,
+            t_min: ray.t_min,
+            t_max: ray.t_max,
+        })
+    }
+
+    /// The hit `(t, u, v)` with the triangle (v0, v1, v2) in the open interval, with
+    /// barycentrics p = (1−u−v)·v0 + u·v1 + v·v2. Both faces count.
+    #[inline(always)]
+    pub fn intersect(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<(f32, f32, f32)> {
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let a = v0 - self.origin;
+        let b = v1 - self.origin;
+        let c = v2 - self.origin;
+        let ax = a[kx] - self.sx * a[kz];
+        let ay = a[ky] - self.sy * a[kz];
+        let bx = b[kx] - self.sx * b[kz];
+        let by = b[ky] - self.sy * b[kz];
+        let cx = c[kx] - self.sx * c[kz];
+        let cy = c[ky] - self.sy * c[kz];
+
+        let mut e0 = cx * by - cy * bx; // opposite v0
+        let mut e1 = ax * cy - ay * cx; // opposite v1
+        let mut e2 = bx * ay - by * ax; // opposite v2
+        if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
+            // f32·f32 is exact in f64: the sign of each edge function is then exact.
+            let f = |p: f32, q: f32, r: f32, s: f32| (p as f64 * q as f64 - r as f64 * s as f64) as f32;
+            e0 = f(cx, by, cy, bx);
+            e1 = f(ax, cy, ay, cx);
+            e2 = f(bx, ay, by, ax);
+        }
+        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+            return None;
+        }
+        let det = e0 + e1 + e2;
+        if det == 0.0 || det.is_nan() {
+            return None;
+        }
+        let az = self.sz * a[kz];
+        let bz = self.sz * b[kz];
+        let cz = self.sz * c[kz];
+        let t_scaled = e0 * az + e1 * bz + e2 * cz;
+        let inv_det = 1.0 / det;
+        let t = t_scaled * inv_det;
+        if !(t > self.t_min && t < self.t_max) {
+            return None;
+        }
+        Some((t, e1 * inv_det, e2 * inv_det))
+    }
+}
+
+/// The unit normal (v1−v0)×(v2−v0), computed again in f64 when the f32 cross product
+/// vanishes or overflows (needles, huge coordinates), and the unit `−ray_dir` if even
+/// that is zero (a triangle with no area that the edge test still reported).
+#[inline]
+pub(crate) fn triangle_normal(v0: Vec3, v1: Vec3, v2: Vec3, ray_dir: Vec3) -> Vec3 {
+    let n = (v1 - v0).cross(v2 - v0);
+    if let Some(n) = n.try_normalize() {
+        return n;
+    }
+    let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
+    let n: DVec3 = (b - a).cross(c - a);
+    n.try_normalize().map(|n| n.as_vec3()).unwrap_or_else(|| (-ray_dir.as_dvec3()).normalize_or(DVec3::Z).as_vec3())
+}
+
+/// A single triangle (both faces hit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triangle {
+    /// Vertices; the normal follows their winding.
+    pub v: [Vec3; 3],
+}
+
+impl Triangle {
+    /// The triangle with vertices `a`, `b`, `c`.
+    ///
+    /// ```
+    /// use lancer::{Ray, Shape, Triangle, glam::Vec3};
+    /// let tri = Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y);
+    /// let hit = tri.intersect(&Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z)).unwrap();
+    /// assert_eq!((hit.t, hit.u, hit.v), (1.0, 0.25, 0.25));
+    /// assert_eq!(hit.normal, Vec3::Z);
+    /// ```
+    pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
+        Triangle { v: [a, b, c] }
+    }
+}
+
+impl Shape for Triangle {
+    fn bounds(&self) -> Aabb {
+        Aabb::from_points(self.v)
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let [a, b, c] = self.v;
+        let (t, u, v) = WatertightRay::new(ray)?.intersect(a, b, c)?;
+        let normal = triangle_normal(a, b, c, ray.dir);
+        Some(Hit { t, prim: 0, u, v, normal })
+    }
+}
