@@ -31,6 +31,7 @@ pub mod float;
 pub mod io;
 pub mod numeric;
 pub mod optics;
+pub mod procedural;
 pub mod scene;
 
 mod aabb;
