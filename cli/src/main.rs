@@ -1,1 +1,37 @@
-fn main() {}
+//! `lancer`: the command-line face of the kernel.
+//!
+//! Every failure is one line on stderr, `lancer: error: FILE[:LINE]: cause`, and
+//! exit status 2 (usage errors too, as clap reports them). Success is status 0.
+
+mod error;
+mod trace;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "lancer", version, about = "A ray-tracing geometry kernel: trace, measure, compare")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Trace a ray file against a mesh or scene and write a hit (or occlusion) file.
+    Trace(trace::TraceArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Trace(args) => trace::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("lancer: error: {e}");
+            ExitCode::from(error::EXIT_FAILURE)
+        }
+    }
+}

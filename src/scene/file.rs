@@ -113,7 +113,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
     let desc: SceneDesc = toml::from_str(text).map_err(|e| {
         let message = e.message().replace('\n', " ");
         match e.span() {
-            Some(span) => InputError::at(path, line_of(span.start), message),
+            Some(span) => InputError::at(path, line_of(key_offset(text, span, &message)), message),
             None => InputError::new(path, message),
         }
     })?;
@@ -134,6 +134,25 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
         scene.push(geometry);
     }
     Ok(scene)
+}
+
+/// Where to point an error: for "unknown field `k`" the line of the key `k` in the
+/// reported table (toml reports the table's header, not the key), else the span.
+fn key_offset(text: &str, span: core::ops::Range<usize>, message: &str) -> usize {
+    let key = message.strip_prefix("unknown field `").and_then(|m| m.split('`').next());
+    let (Some(key), Some(region)) = (key, text.get(span.start..)) else { return span.start };
+    let mut offset = span.start;
+    for (i, line) in region.split_inclusive('\n').enumerate() {
+        let rest = line.trim_start();
+        if i > 0 && rest.starts_with('[') {
+            break; // the next table
+        }
+        if rest.strip_prefix(key).is_some_and(|r| r.trim_start().starts_with('=')) {
+            return offset;
+        }
+        offset += line.len();
+    }
+    span.start
 }
 
 enum BuildError {
@@ -270,7 +289,7 @@ mod tests {
     #[test]
     fn unknown_key_names_its_line() {
         let e = parse("[[object]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradiu = 1\n").unwrap_err();
-        assert!(e.line.is_some(), "{e}");
+        assert_eq!(e.line, Some(4), "{e}");
         assert!(e.message.contains("radiu"), "{e}");
         let e = parse("\n\n[[object]]\nshape = \"cube\"\n").unwrap_err();
         assert_eq!(e.line, Some(4), "{e}");
