@@ -9,7 +9,10 @@ use glam::Vec3;
 #[inline]
 pub fn sin2_transmitted(cos_i: f32, n1: f32, n2: f32) -> f32 {
     let eta = n1 / n2;
-    eta * eta * (1.0 - cos_i * cos_i).max(0.0)
+    let sin2_i = 1.0 - cos_i * cos_i;
+    // Clamp |cos_i| slightly above 1 to sin²θ₁ = 0, but let NaN through: `max(0.0)`
+    // would turn a NaN cosine into normal incidence.
+    eta * eta * if sin2_i < 0.0 { 0.0 } else { sin2_i }
 }
 
 /// Whether light arriving at `cos_i` is totally reflected (needs n₁ > n₂).
