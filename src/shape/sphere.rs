@@ -16,10 +16,14 @@ use glam::Vec3;
 /// With f = o − c, the discriminant is formed from the perpendicular offset
 /// l = f − (f·d / d·d)·d, i.e. Δ = d·d·(r² − l·l), instead of (f·d)² − d·d·(f·f − r²):
 /// the latter cancels catastrophically when |f| ≫ r, the former only loses
-/// the rounding of l, ≈ γ(4)·|f|. So the f32 kernel never misses a ray whose exact
-/// perpendicular distance is below r − 8u·|f| (tested to |f|/r = 1e5 in
-/// `tests/sphere.rs`), and the hit point o + t·d lies within
-/// 16u·(|o − c| + r) of the sphere (u = 2⁻²⁴), measured in f64 by the same test.
+/// the rounding of l, a priori ≤ γ(4)·|f|, measured ≤ 1.2u·|f|. So the f32 kernel
+/// never misses a ray whose exact perpendicular distance is below r − 2u·|f|
+/// (tested to |f|/r = 1e5 in `tests/sphere.rs`), and the exact point o + t·d at the
+/// returned t lies within 8u·(|o − c| + r) of the sphere (u = 2⁻²⁴; measured in f64
+/// by the same test: max 5.5u·(|o − c| + r) over 5·10⁶ rays of log-uniform scale,
+/// from inside, from 10⁻⁷·r above the surface and from up to 10⁵·r away). Forming
+/// that point in f32 (`Ray::at`) adds its own rounding, ≤ u·|o + t·d| per
+/// coordinate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
     /// Centre.
@@ -84,7 +88,10 @@ impl Sphere {
 
 impl Shape for Sphere {
     fn bounds(&self) -> Aabb {
-        // The hit-point error bound above, so that reported points stay inside.
+        // The hit-point bound above for origins within 3r of the centre
+        // (8u·(3r + r) = 32u·r), plus 32u·|c| for rounding the point's coordinates.
+        // From farther away t itself carries ≈ u·|o − c| of error, which no box
+        // independent of the ray can absorb.
         let pad = self.radius * (1.0 + 16.0 * f32::EPSILON) + self.center.abs().max_element() * 16.0 * f32::EPSILON;
         Aabb { min: self.center - Vec3::splat(pad), max: self.center + Vec3::splat(pad) }
     }
