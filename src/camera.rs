@@ -92,7 +92,10 @@ impl Camera {
         }
         // The frame in f64, so that near-parallel up vectors do not lose the basis.
         let w = view.as_dvec3().try_normalize().ok_or(CameraError::DegenerateFrame)?;
-        let u = w.cross(up.as_dvec3()).try_normalize().ok_or(CameraError::DegenerateFrame)?;
+        // view × up of the f32 inputs themselves: each product is exact in f64, so the
+        // cross product is zero exactly when up ∥ view (w × up is not: normalising
+        // rounds w off the line of a parallel up).
+        let u = view.as_dvec3().cross(up.as_dvec3()).try_normalize().ok_or(CameraError::DegenerateFrame)?;
         let v: DVec3 = u.cross(w);
         Ok(Camera {
             center,
