@@ -340,13 +340,13 @@ fn sphere_roots64(ray: &Ray, center: DVec3, radius: f64) -> Option<(f64, f64)> {
 /// Instance vs `Sphere::new(c, s)` vs the exact root: t and normal.
 ///
 /// Bounds. Sphere's documented bound (src/shape/sphere.rs) puts its hit point within
-/// 16u·(|o − c| + r) of the surface; the instance adds the rounding of its object
+/// 8u·(|o − c| + r) of the surface; the instance adds the rounding of its object
 /// ray, whose origin M⁻¹o − M⁻¹c is off by ≤ 4u·(|o| + |c|)/s in object units, i.e.
 /// 4u·(|o| + |c|) in world units (κ = 1: a similarity amplifies nothing). A distance
 /// δ off the surface is a t error δ/(|d|·cos α), cos α ≥ 0.43 here. So
-/// |t − t_ref|·|d|·cos α ≤ 20u·S with S = |o − c| + |c| + s, and the two kernels'
+/// |t − t_ref|·|d|·cos α ≤ 12u·S with S = |o − c| + |c| + s, and the two kernels'
 /// t within twice that. The normal is the hit point's offset over the radius
-/// (2.3·20u·S/s, the 2.3 for 1/cos α) plus its normalisation: ≤ 48u·S/s + 8u.
+/// (2.3·12u·S/s, the 2.3 for 1/cos α) plus its normalisation: ≤ 28u·S/s + 8u.
 fn sphere_errors(c: &SphereCase) -> Option<[(f64, f64); 4]> {
     let inst = Instance::new(Sphere::new(Vec3::ZERO, 1.0).unwrap(), c.transform());
     let world = Sphere::new(c.center, c.scale).unwrap();
@@ -359,8 +359,8 @@ fn sphere_errors(c: &SphereCase) -> Option<[(f64, f64); 4]> {
     let n_ref = (p - c64) / s;
     let cos = n_ref.dot(d(c.ray.dir).normalize()).abs();
     let scale = (d(c.ray.origin) - c64).length() + c64.length() + s;
-    let t_bound = 20.0 * U * scale / (d(c.ray.dir).length() * cos);
-    let n_bound = 48.0 * U * scale / s + 8.0 * U;
+    let t_bound = 12.0 * U * scale / (d(c.ray.dir).length() * cos);
+    let n_bound = 28.0 * U * scale / s + 8.0 * U;
     Some([
         ((hi.t as f64 - t_ref).abs(), t_bound),
         ((hw.t as f64 - t_ref).abs(), t_bound),
@@ -400,7 +400,7 @@ impl EllipsoidCase {
 /// y = Rᵀ(p − T)) and the normal is the normalised gradient R·(y₁/a², y₂/b², y₃/c²).
 ///
 /// Bounds. The kernel works in object space, where its hit point is within
-/// ε_obj = 16u·(|o_obj| + 1) of the unit sphere (Sphere's documented bound) plus
+/// ε_obj = 8u·(|o_obj| + 1) of the unit sphere (Sphere's documented bound) plus
 /// the object ray's rounding, ≤ 4u·‖M⁻¹‖(|o| + |T|) (see `triangle_errors`). The
 /// world distance from the ellipsoid, estimated to first order as |F|/|∇F|, is at
 /// most ‖M‖·ε_obj. The normal: the object normal is the normalised object hit point
@@ -421,7 +421,7 @@ fn ellipsoid_errors(c: &EllipsoidCase) -> Option<[(f64, f64); 2]> {
     let distance = f.abs() / (2.0 * grad_local.length());
     let n_ref = (rot * grad_local).normalize();
     let o_obj = c.map.inverse_point(d(c.ray.origin));
-    let eps_obj = 16.0 * U * (o_obj.length() + 1.0)
+    let eps_obj = 8.0 * U * (o_obj.length() + 1.0)
         + 4.0 * U * c.map.inverse_norm() * (d(c.ray.origin).length() + c.map.t.length());
     Some([
         (distance, c.map.norm() * eps_obj),
