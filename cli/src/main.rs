@@ -4,6 +4,7 @@
 //! exit status 2 (usage errors too, as clap reports them). Success is status 0.
 
 mod error;
+mod raygen;
 mod trace;
 
 use clap::{Parser, Subcommand};
@@ -20,12 +21,15 @@ struct Cli {
 enum Command {
     /// Trace a ray file against a mesh or scene and write a hit (or occlusion) file.
     Trace(trace::TraceArgs),
+    /// Generate a ray file: camera, random, diffuse-bounce or shadow rays for a scene.
+    Gen(raygen::GenArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Trace(args) => trace::run(&args),
+        Command::Gen(args) => raygen::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
