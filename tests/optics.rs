@@ -409,8 +409,9 @@ proptest! {
         prop_assert!((0.0..=1.0).contains(&s), "Schlick = {}", s);
     }
 
-    /// Any f32 bit patterns for the indices and the cosine: no panic, refract gives
-    /// None or a finite direction, both reflectances stay in [0, 1] (never NaN).
+    /// Any f32 bit patterns for the indices, the cosine and the directions: no
+    /// panic, refract gives None or a finite direction, both reflectances stay in
+    /// [0, 1] (never NaN).
     #[test]
     fn arbitrary_indices_never_panic(n1_bits: u32, n2_bits: u32, cos_bits: u32, z in -1.0f64..1.0,
                                      phi in 0.0f64..std::f64::consts::TAU, cos_i in 0.0f64..=1.0) {
@@ -420,6 +421,12 @@ proptest! {
         if let Some(t) = refract(i, n, n1, n2) {
             prop_assert!(n1 > 0.0 && n2 > 0.0 && n1.is_finite() && n2.is_finite());
             prop_assert!(t.is_finite(), "{} for {} {}", t, n1, n2);
+        }
+        let any = Vec3::new(f32::from_bits(n1_bits ^ cos_bits), f32::from_bits(cos_bits), f32::from_bits(n2_bits));
+        for (a, b) in [(any, n), (i, any), (any, any)] {
+            if let Some(t) = refract(a, b, 1.0, 1.5) {
+                prop_assert!(t.is_finite(), "{} for {} {}", t, a, b);
+            }
         }
         for r in [fresnel_dielectric(cos, n1, n2), fresnel_schlick(cos, n1, n2)] {
             prop_assert!((0.0..=1.0).contains(&r), "{} for cos {} n {} {}", r, cos, n1, n2);
@@ -446,6 +453,9 @@ fn invalid_indices_give_none() {
     assert_eq!(refract(Vec3::NAN, n, 1.0, 1.5), None);
     assert_eq!(refract(i, Vec3::NAN, 1.0, 1.5), None);
     assert_eq!(refract(Vec3::new(f32::NAN, -1.0, 0.0), n, 1.0, 1.5), None);
+    // Infinite directions too (cos θ₁ = ∞ used to pass as sin²θ₂ = 0 and give NaN).
+    assert_eq!(refract(Vec3::new(0.0, f32::NEG_INFINITY, 0.0), n, 1.0, 1.5), None);
+    assert_eq!(refract(i, Vec3::new(0.0, f32::INFINITY, 0.0), 1.0, 1.5), None);
 }
 
 /// At normal incidence R = ((n₁ − n₂)/(n₁ + n₂))²: the kernel rounds n₁ − n₂,

@@ -22,8 +22,9 @@ pub fn total_internal_reflection(cos_i: f32, n1: f32, n2: f32) -> bool {
 }
 
 /// The refracted direction of unit `incident` through a surface of unit `normal`
-/// (either side), from index `n1` into `n2`; `None` on total internal reflection or
-/// for non-positive or non-finite indices.
+/// (either side), from index `n1` into `n2`; `None` on total internal reflection,
+/// for non-positive or non-finite indices, and for non-finite directions (never a
+/// NaN or infinite result).
 ///
 /// t = η·i + (η·cos θ₁ − cos θ₂)·n with η = n₁/n₂ and n facing the incident side
 /// (pbrt-v4 §9.3). The result is unit and coplanar with `incident` and `normal`.
@@ -55,5 +56,7 @@ pub fn refract(incident: Vec3, normal: Vec3, n1: f32, n2: f32) -> Option<Vec3> {
     }
     let cos_t = sqrt(1.0 - sin2_t);
     let eta = n1 / n2;
-    Some(incident * eta + n * (eta * cos_i - cos_t))
+    let t = incident * eta + n * (eta * cos_i - cos_t);
+    // An infinite direction gets past the NaN checks as cos θ₁ = ∞ (sin²θ₂ = 0).
+    t.is_finite().then_some(t)
 }
