@@ -7,7 +7,7 @@
 //! Δu = (r − l)/Nx, Δv = (t − b)/Ny; ray R(t) = C + t·(P − C).
 //!
 //! Distributions: C in [−20, 20]³, view directions of length [0.1, 10], up at 1°–179°
-//! from the view (not perpendicular to it), d in [0.1, 4], l in [−2, 0.5] and r − l
+//! from the view (generally not perpendicular to it), d in [0.1, 4], l in [−2, 0.5] and r − l
 //! in [0.1, 4] (likewise b, t: off-centre planes included), Nx, Ny in [1, 2048].
 //! Errors are measured in f64 in units of u = 2⁻²⁴ times the image-plane scale
 //! E = d + |l| + |r| + |b| + |t| or, for points, the scene scale |C| + E.
@@ -369,11 +369,11 @@ fn angle(a: DVec3, b: DVec3) -> f64 {
 /// 2·atan(tan(fov/2)·Nx/Ny), the aspect (r − l)/(t − b) is Nx/Ny, and w points at
 /// the target.
 ///
-/// Bound: to_radians, ×½ and tan round (tan within 1 ulp: ≤ 4u relative in all, for
-/// t = tan(fov/2)), and 2·atan(t) moves by 2t/(1 + t²)·(4u·t)... ≤ 4u; the fov itself
-/// carries ½u·fov from its f32 rounding; each ray direction is within 10u·E of
-/// exact (`ray_error`), an angle of 10u·E/|dir|, twice. So ≤ 4u·(1 + fov) + 20u·E/|dir|
-/// per angle.
+/// Bound: to_radians, ×½ and tan round (tan within 1 ulp), so t = tan(fov/2) is
+/// within 4u·t; 2·atan(t) then moves by 2/(1 + t²)·4u·t ≤ 4u. The f32 fov itself is
+/// exact here (the test's reference uses the same f32 value), the conversion adds
+/// u·fov. Each ray direction is within 10u·E of exact (`ray_error`), an angle of
+/// 10u·E/|dir|, for two rays. So ≤ 4u·(1 + fov) + 20u·E/|dir| per angle.
 #[test]
 fn look_at_gives_the_field_of_view_and_aspect() {
     let mut rng = Rng(123);

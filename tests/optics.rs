@@ -525,11 +525,12 @@ fn fresnel_tends_to_one_at_grazing() {
 
 /// Schlick's approximation against the exact form, over the whole range without
 /// total internal reflection, for air, water (1.333) and glass (1.5, 1.7). Measured
-/// in f64 on a grid of 200 000 cosines (the largest error is near cos θ = 0.1 on the
-/// rarer side): air/water 0.0592, air/glass 0.0357, air/flint 0.0320, water/glass
-/// 0.1770 (R₀ is tiny there and Schlick's (1 − cos θ)⁵ rises too early). The
-/// stated bounds round those up; the same in both directions, since the kernel
-/// uses the larger angle's cosine.
+/// as max |S₃₂ − R₆₄| over 20 001 evenly spaced cosines (an f64 scan of 200 001 gives
+/// the same to 3 digits; the largest error is where the larger angle's cosine is
+/// ≈ 0.1): air/water 0.0592, air/glass 0.0357, air/flint 0.0320, water/glass 0.1770
+/// (R₀ is tiny there and Schlick's (1 − cos θ)⁵ rises too early). The stated bounds
+/// round those up; the same in both directions, since the kernel uses the larger
+/// angle's cosine.
 #[test]
 fn schlick_is_close_to_the_exact_form() {
     let pairs = [(1.0f32, 1.333f32, 0.060), (1.0, 1.5, 0.036), (1.0, 1.7, 0.033), (1.333, 1.5, 0.18)];

@@ -6,7 +6,8 @@
 //! both spaces, and normals come back by the inverse transpose.
 //!
 //! Distributions: rotations uniform in axis and angle; per-axis scales in
-//! ±[0.25, 4] (log-uniform, a sign flip one time in four); shears in [−0.5, 0.5];
+//! ±[0.25, 4] (log-uniform, a sign flip one time in four; the uniform sphere scale
+//! log-uniform in [1/8, 8]); shears in [−0.5, 0.5];
 //! translations in [−50, 50]³; ray directions of length [0.1, 10] (never unit, so a
 //! renormalising implementation fails). Errors are measured in f64 and compared in
 //! units of u = 2⁻²⁴ times the scene scale S (the largest coordinate magnitude
