@@ -112,12 +112,16 @@ impl WatertightRay {
 }
 
 /// The unit normal (v1−v0)×(v2−v0), computed again in f64 when the f32 cross product
-/// vanishes or overflows (needles, huge coordinates), and the unit `−ray_dir` if even
-/// that is zero (a triangle with no area that the edge test still reported).
+/// vanishes, overflows or has a subnormal squared length (needles, huge or tiny
+/// coordinates: a subnormal length² has too few bits to normalise by), and the unit
+/// `−ray_dir` if even that is zero (a triangle with no area that the edge test still
+/// reported).
 #[inline]
 pub(crate) fn triangle_normal(v0: Vec3, v1: Vec3, v2: Vec3, ray_dir: Vec3) -> Vec3 {
     let n = (v1 - v0).cross(v2 - v0);
-    if let Some(n) = n.try_normalize() {
+    if n.length_squared() >= f32::MIN_POSITIVE
+        && let Some(n) = n.try_normalize()
+    {
         return n;
     }
     let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
