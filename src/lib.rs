@@ -27,6 +27,7 @@ extern crate std;
 
 pub use glam;
 
+pub mod accel;
 pub mod float;
 pub mod io;
 pub mod numeric;

@@ -63,6 +63,48 @@ impl Scene {
     }
 }
 
+/// A scene is a primitive set of its objects (element k = object k), reporting
+/// scene-wide primitive ids: the top level of the two-level structure.
+impl crate::accel::Primitives for Scene {
+    type Prepared = Ray;
+
+    fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    fn bounds(&self, i: usize) -> Aabb {
+        self.objects[i].bounds()
+    }
+
+    fn total_bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn prepare(&self, ray: &Ray) -> Option<Ray> {
+        ray.is_valid().then_some(*ray)
+    }
+
+    #[inline]
+    fn intersect(&self, i: usize, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let mut h = self.objects[i].intersect(&Ray { t_max, ..*ray })?;
+        h.prim += self.first_prim[i];
+        Some(h)
+    }
+
+    #[inline]
+    fn occluded(&self, i: usize, ray: &Ray, t_max: f32) -> bool {
+        self.objects[i].occluded(&Ray { t_max, ..*ray })
+    }
+
+    fn primitive_ids(&self) -> u32 {
+        self.primitive_count()
+    }
+
+    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+        Shape::shading_normal(self, hit)
+    }
+}
+
 impl Shape for Scene {
     fn bounds(&self) -> Aabb {
         self.bounds
