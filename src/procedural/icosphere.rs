@@ -2,6 +2,7 @@
 //! again, with every new vertex pushed out onto the sphere.
 
 use crate::TriangleMesh;
+use crate::float::sqrt_f64;
 use alloc::collections::BTreeMap;
 use alloc::vec::Vec;
 use glam::{DVec3, Vec3};
@@ -57,7 +58,7 @@ pub fn icosphere(center: Vec3, radius: f32, subdivisions: u32) -> TriangleMesh {
     );
 
     // The icosahedron: the cyclic permutations of (0, ±1, ±φ).
-    let phi = (1.0 + 5.0f64.sqrt()) / 2.0;
+    let phi = (1.0 + sqrt_f64(5.0)) / 2.0;
     let mut dirs: Vec<DVec3> = [
         (-1.0, phi, 0.0),
         (1.0, phi, 0.0),
