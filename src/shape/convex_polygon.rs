@@ -124,13 +124,16 @@ impl ConvexPolygon {
         &self.vertices
     }
 
-    /// The lecture's test: inside when `p` is on the inner side of every edge.
+    /// The lecture's test: inside when `p` is on the inner side of every edge. The
+    /// 2D cross products are formed in f64, where they cannot overflow (in f32 they
+    /// do for coordinates beyond ~1e19).
     #[inline]
     pub fn contains_projected(&self, p: Vec2) -> bool {
         let n = self.projected.len();
+        let p = p.as_dvec2();
         (0..n).all(|i| {
-            let (a, b) = (self.projected[i], self.projected[(i + 1) % n]);
-            (b - a).perp_dot(p - a) * self.orientation >= 0.0
+            let (a, b) = (self.projected[i].as_dvec2(), self.projected[(i + 1) % n].as_dvec2());
+            (b - a).perp_dot(p - a) * self.orientation as f64 >= 0.0
         })
     }
 

@@ -21,7 +21,8 @@ pub struct Disk {
 impl Disk {
     /// `None` unless the normal is non-zero, the radius positive and all finite.
     pub fn new(center: Vec3, normal: Vec3, radius: f32) -> Option<Disk> {
-        let normal = normal.try_normalize()?;
+        // In f64, as for `Plane::new`: tiny or huge normals normalise exactly.
+        let normal = normal.as_dvec3().try_normalize()?.as_vec3();
         (center.is_finite() && radius.is_finite() && radius > 0.0).then_some(Disk { center, normal, radius })
     }
 
@@ -36,7 +37,10 @@ impl Disk {
         let rel = ray.at(t) - self.center;
         // Project out the normal component left by rounding before the radius test.
         let rel = rel - self.normal * rel.dot(self.normal);
-        (rel.length_squared() <= self.radius * self.radius).then_some((t, rel))
+        // Squares in f64: in f32, r² overflows for r above ~1.8e19 (every plane hit
+        // would count) and is subnormal below ~1e-19.
+        let r = self.radius as f64;
+        (rel.as_dvec3().length_squared() <= r * r).then_some((t, rel))
     }
 }
 

@@ -66,8 +66,11 @@ pub(crate) fn signed_area2(points: &[Vec2]) -> f32 {
     sum as f32
 }
 
-/// The polygon's normal by Newell's method (unnormalised; robust for non-convex and
-/// slightly non-planar polygons): Newell, via Sutherland et al. 1974.
+/// The polygon's unit normal by Newell's method (robust for non-convex and slightly
+/// non-planar polygons): Newell, via Sutherland et al. 1974. Summed and normalised
+/// in f64, since the sum is ≈ twice the area: rounded to f32 first, a polygon
+/// smaller than ~1e-10 would have a subnormal squared length (too few bits to
+/// normalise by). Zero for a degenerate polygon.
 pub(crate) fn newell_normal(vertices: &[Vec3]) -> Vec3 {
     let n = vertices.len();
     let mut sum = glam::DVec3::ZERO;
@@ -76,5 +79,5 @@ pub(crate) fn newell_normal(vertices: &[Vec3]) -> Vec3 {
         let b = vertices[(i + 1) % n].as_dvec3();
         sum += glam::DVec3::new((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
     }
-    sum.as_vec3()
+    sum.normalize_or_zero().as_vec3()
 }

@@ -28,7 +28,9 @@ impl Plane {
     /// assert_eq!(hit.t, 2.0);
     /// ```
     pub fn new(point: Vec3, normal: Vec3) -> Option<Plane> {
-        let normal = normal.try_normalize()?;
+        // In f64: the f32 squared length of a tiny normal is subnormal (too few
+        // bits to normalise by), of a huge one infinite.
+        let normal = normal.as_dvec3().try_normalize()?.as_vec3();
         if !point.is_finite() {
             return None;
         }
@@ -44,6 +46,15 @@ impl Plane {
     /// The unit normal.
     pub fn normal(&self) -> Vec3 {
         self.normal
+    }
+
+    /// The hit's t and its point relative to `point`; a miss when that point is
+    /// beyond the f32 range (an unbounded plane can be hit there, with a finite t,
+    /// by rays from near f32::MAX), which would give NaN surface parameters.
+    fn hit(&self, ray: &Ray) -> Option<(f32, Vec3)> {
+        let t = ray_plane_t(ray, self.point, self.normal)?;
+        let rel = ray.at(t) - self.point;
+        rel.is_finite().then_some((t, rel))
     }
 }
 
@@ -61,12 +72,11 @@ impl Shape for Plane {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let t = ray_plane_t(ray, self.point, self.normal)?;
-        let rel = ray.at(t) - self.point;
+        let (t, rel) = self.hit(ray)?;
         Some(Hit { t, prim: 0, u: rel.dot(self.tangent), v: rel.dot(self.bitangent), normal: self.normal })
     }
 
     fn occluded(&self, ray: &Ray) -> bool {
-        ray_plane_t(ray, self.point, self.normal).is_some()
+        self.hit(ray).is_some()
     }
 }

@@ -86,6 +86,8 @@ impl Polygon {
 
 /// Crossing test: count edges crossing the horizontal half-line from `p` towards +x.
 /// The half-open rule `(a.y > p.y) != (b.y > p.y)` counts a vertex on the line once.
+/// The intercept is formed in f64, where its product of two coordinate differences
+/// cannot overflow (in f32 it does for coordinates beyond ~1e19).
 pub(crate) fn crossing_number_odd(points: &[Vec2], p: Vec2) -> bool {
     let n = points.len();
     let mut inside = false;
@@ -93,6 +95,7 @@ pub(crate) fn crossing_number_odd(points: &[Vec2], p: Vec2) -> bool {
     for i in 0..n {
         let (a, b) = (points[i], points[j]);
         if (a.y > p.y) != (b.y > p.y) {
+            let (a, b, p) = (a.as_dvec2(), b.as_dvec2(), p.as_dvec2());
             let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
             if p.x < x {
                 inside = !inside;
@@ -104,13 +107,14 @@ pub(crate) fn crossing_number_odd(points: &[Vec2], p: Vec2) -> bool {
 }
 
 /// Sunday's winding number ("Fast Winding Number Inclusion of a Point in a
-/// Polygon", 2001): signed upward/downward crossings to the right of `p`.
+/// Polygon", 2001): signed upward/downward crossings to the right of `p`. The side
+/// test is formed in f64, like the crossing test's intercept.
 pub(crate) fn winding_number(points: &[Vec2], p: Vec2) -> i32 {
     let n = points.len();
     let mut wn = 0;
     for i in 0..n {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        let side = (b - a).perp_dot(p - a);
+        let side = (b.as_dvec2() - a.as_dvec2()).perp_dot(p.as_dvec2() - a.as_dvec2());
         if a.y <= p.y {
             if b.y > p.y && side > 0.0 {
                 wn += 1;

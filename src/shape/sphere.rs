@@ -52,13 +52,23 @@ impl Sphere {
         if !ray.is_valid() {
             return None;
         }
-        let f = ray.origin - self.center;
-        let d = ray.dir;
+        // Powers of two (exact) that bring the direction's length and the radius
+        // near 1: the squares and products below then stay in the normal range for
+        // any magnitudes (with |f|/r below ~1e19), where in f32 a product of four
+        // lengths such as a·r² underflows already for |d|·r < 1e-19. The roundings
+        // are, bit for bit, those of the unscaled formulas, so the bounds above
+        // hold at every scale. For the roots τ of the scaled quadratic, t = τ·sd/sr.
+        let sd = pow2_recip(ray.dir.abs().max_element());
+        let sr = pow2_recip(self.radius);
+        let unscale = |tau: f32| (tau as f64 * sd as f64 / sr as f64) as f32;
+        let f = (ray.origin - self.center) * sr;
+        let d = ray.dir * sd;
         let a = d.length_squared();
         let h = f.dot(d); // half of b
         // RT Gems eq. 7.5: the perpendicular offset of the centre from the ray line.
         let l = f - d * (h / a);
-        let r2 = self.radius * self.radius;
+        let r = self.radius * sr;
+        let r2 = r * r;
         let discrim = a * (r2 - l.length_squared());
         if !(discrim >= 0.0) || !discrim.is_finite() || !a.is_finite() {
             return None;
@@ -69,7 +79,7 @@ impl Sphere {
         if q == 0.0 {
             return Some((0.0, 0.0));
         }
-        let (t0, t1) = (c / q, q / a);
+        let (t0, t1) = (unscale(c / q), unscale(q / a));
         Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
     }
 
@@ -86,6 +96,14 @@ impl Sphere {
     }
 }
 
+/// 2^−⌊log₂ x⌋ for a positive finite `x`: the power of two that brings a normal `x`
+/// into [1, 2) (a subnormal one only part of the way, a huge one to [2, 4)).
+#[inline(always)]
+fn pow2_recip(x: f32) -> f32 {
+    let biased_exponent = ((x.to_bits() >> 23) & 0xff) as i32;
+    f32::from_bits(((254 - biased_exponent).clamp(1, 254) as u32) << 23)
+}
+
 impl Shape for Sphere {
     fn bounds(&self) -> Aabb {
         // The hit-point bound above for origins within 3r of the centre
@@ -99,7 +117,14 @@ impl Shape for Sphere {
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let t = self.first_t(ray)?;
         let rel = (ray.origin - self.center) + ray.dir * t;
-        let normal = rel.try_normalize().unwrap_or(Vec3::Y);
+        // A subnormal squared length (radius below ~1e-19) has too few bits to
+        // normalise by in f32: do that one in f64.
+        let normal = if rel.length_squared() >= f32::MIN_POSITIVE {
+            rel.try_normalize()
+        } else {
+            rel.as_dvec3().try_normalize().map(|n| n.as_vec3())
+        }
+        .unwrap_or(Vec3::Y);
         let mut phi = atan2(normal.z, normal.x);
         if phi < 0.0 {
             phi += core::f32::consts::TAU;

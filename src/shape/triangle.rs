@@ -95,19 +95,24 @@ impl WatertightRay {
             return None;
         }
         let det = e0 + e1 + e2;
-        if det == 0.0 || det.is_nan() {
+        // An overflowed det (coordinates near 1e19 and beyond) has no usable
+        // reciprocal: a miss rather than a hit at a meaningless t.
+        if det == 0.0 || !det.is_finite() {
             return None;
         }
         let az = self.sz * a[kz];
         let bz = self.sz * b[kz];
         let cz = self.sz * c[kz];
-        let t_scaled = e0 * az + e1 * bz + e2 * cz;
         let inv_det = 1.0 / det;
-        let t = t_scaled * inv_det;
+        let (w, u, v) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
+        // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
+        // that sum underflows (tiny triangles, very long directions) even when t
+        // itself is a normal float, and then rounds to a wrong t, even to 0.
+        let t = w * az + u * bz + v * cz;
         if !(t > self.t_min && t < self.t_max) {
             return None;
         }
-        Some((t, e1 * inv_det, e2 * inv_det))
+        Some((t, u, v))
     }
 }
 
