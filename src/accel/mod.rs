@@ -7,6 +7,7 @@
 //! Every structure returns the same answers as [`BruteForce`] — the differential
 //! tests in `tests/accel_differential.rs` hold them to it.
 
+mod any;
 mod brute;
 mod bvh;
 pub mod counters;
@@ -14,6 +15,7 @@ mod prim_info;
 mod primitives;
 mod stats;
 
+pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};
 pub use brute::BruteForce;
 pub use bvh::{Bvh, BvhConfig, SahBuilder};
 pub use primitives::{Primitives, ShapeList};

@@ -1,0 +1,91 @@
+//! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
+
+use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Primitives};
+use crate::{Hit, Ray};
+
+/// Which accelerator to build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum AccelKind {
+    /// Every primitive for every ray.
+    Brute,
+    /// The SAH bounding volume hierarchy.
+    Bvh,
+    /// Brute force below [`AUTO_BRUTE_MAX`] primitives, else the best measured
+    /// structure (the BVH: see `docs/accel.md` for the measurements).
+    #[default]
+    Auto,
+}
+
+/// Up to this many primitives, brute force beats building anything.
+pub const AUTO_BRUTE_MAX: usize = 8;
+
+impl AccelKind {
+    /// Every concrete kind, in the order the CLI lists them.
+    pub const ALL: [AccelKind; 2] = [AccelKind::Brute, AccelKind::Bvh];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AccelKind::Brute => "brute",
+            AccelKind::Bvh => "bvh",
+            AccelKind::Auto => "auto",
+        }
+    }
+
+    /// Parses a CLI name.
+    pub fn from_name(name: &str) -> Option<AccelKind> {
+        [AccelKind::Auto].into_iter().chain(AccelKind::ALL).find(|k| k.name() == name)
+    }
+
+    /// The concrete kind `Auto` stands for with `n` primitives.
+    pub fn resolve(self, n: usize) -> AccelKind {
+        match self {
+            AccelKind::Auto if n <= AUTO_BRUTE_MAX => AccelKind::Brute,
+            AccelKind::Auto => AccelKind::Bvh,
+            k => k,
+        }
+    }
+}
+
+/// One of the accelerators, chosen at run time.
+#[derive(Clone, Debug)]
+pub enum AnyAccel {
+    /// Brute force.
+    Brute(BruteForce),
+    /// BVH.
+    Bvh(Bvh),
+}
+
+macro_rules! dispatch {
+    ($self:ident, $a:ident => $e:expr) => {
+        match $self {
+            AnyAccel::Brute($a) => $e,
+            AnyAccel::Bvh($a) => $e,
+        }
+    };
+}
+
+impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
+    type Config = AccelKind;
+
+    fn build(prims: &P, kind: &AccelKind) -> AnyAccel {
+        match kind.resolve(prims.len()) {
+            AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
+            _ => AnyAccel::Bvh(Bvh::build(prims, &BvhConfig::default())),
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, prims: &P, ray: &Ray) -> Option<Hit> {
+        dispatch!(self, a => a.intersect(prims, ray))
+    }
+
+    #[inline]
+    fn occluded(&self, prims: &P, ray: &Ray) -> bool {
+        dispatch!(self, a => a.occluded(prims, ray))
+    }
+
+    fn stats(&self) -> AccelStats {
+        dispatch!(self, a => <_ as Accel<P>>::stats(a))
+    }
+}
