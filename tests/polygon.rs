@@ -27,13 +27,13 @@ const U: f64 = 1.0 / (1u64 << 24) as f64;
 /// the 2D test in the dominant projection (which shrinks in-plane distances by up
 /// to √3) then decides on those rounded numbers up to its own cross-product or
 /// intercept roundings, a few u·(‖T‖ + L). Measured (`measure_band_large`, 4·10⁷
-/// rays, half aimed within 10^2.5 scales of an edge, 1.8·10⁶ disagreements): the
+/// rays, half aimed within 10^2.5 scales of an edge, 1.7·10⁶ disagreements): the
 /// farthest disagreement of any of the three shapes with the reference was 3.37
-/// scales from an edge (p99 0.82, p99.99 2.08).
+/// scales from an edge (p99 0.81, p99.99 2.01).
 const BAND: f64 = 6.0;
 
 /// Hit points o + t·d within HIT_TOL of the same scale of the reference point on
-/// the ideal plane (the terms above but the 2D test's): measured max 4.68 over the
+/// the ideal plane (the terms above but the 2D test's): measured max 5.07 over the
 /// same 4·10⁷ rays.
 const HIT_TOL: f64 = 8.0;
 
