@@ -25,8 +25,8 @@ const U: f64 = 1.0 / (1u64 << 24) as f64;
 /// ray that offset becomes u·(‖T‖ + L)/cosθ; the plane-hit division and the
 /// normal's tilt add a few u·‖o − P‖/cosθ; the f32 hit point is rounded by u·‖P‖;
 /// the 2D test in the dominant projection (which shrinks in-plane distances by up
-/// to √3) then decides on those rounded numbers up to its own cross-product or
-/// intercept roundings, a few u·(‖T‖ + L). Measured (`measure_band_large`, 4·10⁷
+/// to √3) then decides on those rounded numbers (its products are formed in f64,
+/// so it adds next to nothing). Measured (`measure_band_large`, 4·10⁷
 /// rays, half aimed within 10^2.5 scales of an edge, 1.7·10⁶ disagreements): the
 /// farthest disagreement of any of the three shapes with the reference was 3.37
 /// scales from an edge (p99 0.81, p99.99 2.01).

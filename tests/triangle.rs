@@ -13,7 +13,7 @@
 //! of t itself at distance M. For an origin at the triangle's own scale (M ≈ L,
 //! cosθ ≈ 1, A ≈ L²/2) S is a few u·L: scale-relative. Measured maxima over 10⁶
 //! rays (see `measure_large`; origins 0.1·L to 10⁴·L away, cosθ ≥ 0.05, A/L² down
-//! to 0.003): ‖o + t·d − x‖ 1.07 S (p99 0.26), ‖p(u, v) − x‖ 0.60 S (p99 0.12),
+//! to 0.003): ‖o + t·d − x‖ 1.01 S (p99 0.25), ‖p(u, v) − x‖ 0.60 S (p99 0.12),
 //! (|Δu| + |Δv|)·L 1.17 S (p99 0.45), with x the f64 hit point; the tolerance is
 //! 2 S. (A first generator, with random vertices, gave 1.17, 0.55, 1.10.)
 //!
@@ -28,7 +28,7 @@ use proptest::prelude::*;
 /// f32 unit roundoff.
 const U: f64 = 1.0 / (1u64 << 24) as f64;
 
-/// Tolerance in units of S (module doc): measured max 1.17.
+/// Tolerance in units of S (module doc): measured max 1.17 (barycentrics).
 const K: f64 = 2.0;
 
 /// u + v ≤ 1 + 4u: with e₀, e₁, e₂ ≥ 0, u + v = (e₁ + e₂)/(e₀ + e₁ + e₂) up to the two
