@@ -20,9 +20,10 @@ use proptest::prelude::*;
 /// f32 unit roundoff.
 const U: f64 = 1.0 / (1u64 << 24) as f64;
 
-/// ‖n‖ = 1 within 8u: every shape normalises once in f32 (≈ 3u: squared length,
-/// sqrt, reciprocal, product), an instance once more after the inverse transpose.
-const NORMAL_TOL: f64 = 8.0 * U;
+/// ‖n‖ = 1 within 4u: every normal is the last result of one normalisation (≈ 3u:
+/// squared length, sqrt, reciprocal, product; an instance renormalises after the
+/// inverse transpose). Measured max 2.64u over 3.1·10⁵ hits (`contract_survey_large`).
+const NORMAL_TOL: f64 = 4.0 * U;
 
 /// The hit point o + t·d (exact, from the f32 t) lies in `bounds()` grown by
 /// BOX_TOL·u·κ·(‖o‖ + ‖t·d‖ + the box's magnitude), κ = the transform's condition
@@ -30,8 +31,10 @@ const NORMAL_TOL: f64 = 8.0 * U;
 /// shape (the sphere 8u·(‖o − c‖ + r), the triangle a convex combination of its
 /// vertices' depths up to a few roundings, the planar shapes one plane division),
 /// i.e. a few u·‖t·d‖ along the ray plus a few u·‖o‖ from forming o − p; an
-/// instance adds the rounding of the inverse transform, ≈ u·κ·(‖o‖ + ‖t·d‖).
-const BOX_TOL: f64 = 32.0;
+/// instance adds the rounding of the inverse transform, ≈ u·κ·(‖o‖ + ‖t·d‖); the
+/// boxes themselves are padded by a few u. Measured: the farthest of 3.1·10⁵ hit
+/// points lay 1.25 of these units outside its box (`contract_survey_large`).
+const BOX_TOL: f64 = 4.0;
 
 /// The smallest positive f32, 2⁻¹⁴⁹: no t is reported closer to the true one than
 /// half of it.
@@ -144,7 +147,8 @@ fn build(p: &ShapeParams) -> Subject {
         }
         7 => ("TriangleMesh (icosphere)", Box::new(icosphere(c, size32.max(f32::MIN_POSITIVE), 1))),
         _ => {
-            // A soup: four random triangles, one collinear, one with a repeated vertex.
+            // A soup: three random triangles, one collinear (vertex 8 = 0 + 2·(1 − 0)),
+            // one with a repeated vertex.
             let mut positions = pts[..8].to_vec();
             positions.push(pts[0] + (pts[1] - pts[0]) * 2.0);
             let indices = vec![[0, 1, 2], [3, 4, 5], [5, 6, 7], [0, 1, 8], [2, 2, 3]];
@@ -294,24 +298,30 @@ fn check(s: &Subject, ray: &Ray) -> Result<(), TestCaseError> {
     let shading = s.shape.shading_normal(&h);
     prop_assert!((shading.as_dvec3().length() - 1.0).abs() <= NORMAL_TOL, "shading normal {shading}: {:?}", s);
     // The hit point in the box.
-    let b = s.shape.bounds();
-    let (o, td) = (ray.origin.as_dvec3(), ray.dir.as_dvec3() * h.t as f64);
-    let p = o + td;
-    let magnitude = o.abs().max_element() + td.abs().max_element() + b.max_abs().min(f32::MAX) as f64;
-    // Plus the resolution of t itself, the smallest subnormal, times ‖d‖: a root
-    // below it (a huge direction) can only be reported as 0.
-    let resolution = T_RESOLUTION * ray.dir.abs().max_element() as f64;
-    let tol = BOX_TOL * U * s.kappa * magnitude + resolution;
-    let (lo, hi) = (b.min.as_dvec3() - DVec3::splat(tol), b.max.as_dvec3() + DVec3::splat(tol));
+    let excess = box_excess(s, ray, &h);
     prop_assert!(
-        p.cmpge(lo).all() && p.cmple(hi).all(),
-        "hit point {p} outside {:?} by more than {tol:e}: {:?} {:?} {:?}",
-        b,
+        excess <= BOX_TOL,
+        "hit point outside {:?} by {excess:.1} > {BOX_TOL}: {:?} {:?} {:?}",
+        s.shape.bounds(),
         s,
         ray,
         h
     );
     Ok(())
+}
+
+/// How far the hit point o + t·d lies outside `bounds()`, in units of
+/// u·κ·(‖o‖ + ‖t·d‖ + the box's magnitude) (0 inside), after allowing for the
+/// resolution of t itself: the smallest subnormal times ‖d‖ (a root below it, with
+/// a huge direction, can only be reported as 0).
+fn box_excess(s: &Subject, ray: &Ray, h: &lancer::Hit) -> f64 {
+    let b = s.shape.bounds();
+    let (o, td) = (ray.origin.as_dvec3(), ray.dir.as_dvec3() * h.t as f64);
+    let p = o + td;
+    let magnitude = o.abs().max_element() + td.abs().max_element() + b.max_abs().min(f32::MAX) as f64;
+    let resolution = T_RESOLUTION * ray.dir.abs().max_element() as f64;
+    let outside = (b.min.as_dvec3() - p).max(p - b.max.as_dvec3()).max(DVec3::ZERO).max_element();
+    (outside - resolution).max(0.0) / (U * s.kappa * magnitude)
 }
 
 proptest! {
@@ -335,15 +345,21 @@ fn contract_survey_large() {
     let mut runner = proptest::test_runner::TestRunner::deterministic();
     let mut per_shape: BTreeMap<String, (u64, u64, u64)> = BTreeMap::new(); // rays, hits, violations
     let mut first = None;
+    let (mut worst_excess, mut worst_normal) = (0.0f64, 0.0f64);
     for _ in 0..100_000 {
         let s = subject().new_tree(&mut runner).unwrap().current();
         let rays = proptest::collection::vec(ray_params(), 16).new_tree(&mut runner).unwrap().current();
-        let kind = s.name.split(' ').next().unwrap().to_string();
+        let kind = s.name.clone();
         for p in &rays {
             let ray = make_ray(&s, p);
             let entry = per_shape.entry(kind.clone()).or_default();
             entry.0 += 1;
-            entry.1 += s.shape.intersect(&ray).is_some() as u64;
+            let hit = s.shape.intersect(&ray);
+            entry.1 += hit.is_some() as u64;
+            if let Some(h) = hit {
+                worst_excess = worst_excess.max(box_excess(&s, &ray, &h));
+                worst_normal = worst_normal.max((h.normal.as_dvec3().length() - 1.0).abs() / U);
+            }
             if let Err(e) = check(&s, &ray) {
                 entry.2 += 1;
                 first.get_or_insert(e);
@@ -355,7 +371,10 @@ fn contract_survey_large() {
         println!("contract: {kind}: {r} rays, {h} hits, {v} violations");
         (rays, hits, violations) = (rays + r, hits + h, violations + v);
     }
-    println!("contract total: {rays} rays, {hits} hits, {violations} violations");
+    println!(
+        "contract total: {rays} rays, {hits} hits, {violations} violations; \
+         farthest hit point outside its box: {worst_excess:.2} (BOX_TOL units); largest | |n| - 1 |: {worst_normal:.2}u"
+    );
     assert!(first.is_none(), "{violations} violations, the first: {}", first.unwrap());
 }
 
