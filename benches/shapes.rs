@@ -62,7 +62,8 @@ fn shapes(c: &mut Criterion) {
         })
         .collect();
     bench_shape(c, "polygon_star_10", &Polygon::new(&star).unwrap(), &rays);
-    let t = Transform::scale(Vec3::new(1.0, 0.5, 2.0)).unwrap().then(&Transform::rotate(Vec3::Y, 30.0).unwrap());
+    let t =
+        Transform::scale(Vec3::new(1.0, 0.5, 2.0)).unwrap().then(&Transform::rotate(Vec3::Y, 30.0).unwrap()).unwrap();
     bench_shape(c, "instance_sphere", &lancer::Instance::new(sphere, t), &rays);
 
     // The watertight test alone, with the per-ray set-up hoisted as a mesh does.

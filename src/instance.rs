@@ -13,7 +13,7 @@ use glam::Vec3;
 /// use lancer::{Instance, Ray, Shape, Sphere, Transform, glam::Vec3};
 /// // A unit sphere stretched into an ellipsoid with semi-axes (2, 1, 1) at x = 10.
 /// let t = Transform::scale(Vec3::new(2.0, 1.0, 1.0)).unwrap()
-///     .then(&Transform::translate(Vec3::new(10.0, 0.0, 0.0)));
+///     .then(&Transform::translate(Vec3::new(10.0, 0.0, 0.0)).unwrap()).unwrap();
 /// let e = Instance::new(Sphere::new(Vec3::ZERO, 1.0).unwrap(), t);
 /// let hit = e.intersect(&Ray::new(Vec3::ZERO, Vec3::X)).unwrap();
 /// assert!((hit.t - 8.0).abs() < 1e-5);

@@ -62,9 +62,9 @@ impl Transform {
         Transform::from_daffine(DAffine3::from_mat3_translation(linear, DVec3::new(m[3], m[7], m[11])))
     }
 
-    /// Translation by `t`.
-    pub fn translate(t: Vec3) -> Transform {
-        Transform::from_daffine(DAffine3::from_translation(t.as_dvec3())).unwrap_or(Transform::IDENTITY)
+    /// Translation by `t`; `None` if `t` is not finite.
+    pub fn translate(t: Vec3) -> Option<Transform> {
+        Transform::from_daffine(DAffine3::from_translation(t.as_dvec3()))
     }
 
     /// Scale by `s` per axis; `None` if a factor is zero or not finite.
@@ -78,11 +78,12 @@ impl Transform {
         Transform::from_daffine(DAffine3::from_axis_angle(axis, degrees.to_radians()))
     }
 
-    /// `self` applied first, then `then` (a point p maps to then(self(p))).
-    pub fn then(&self, then: &Transform) -> Transform {
+    /// `self` applied first, then `then` (a point p maps to then(self(p))), composed
+    /// in f64; `None` if the product overflows f32 or rounds to a singular map.
+    pub fn then(&self, then: &Transform) -> Option<Transform> {
         let a = daffine(&self.fwd);
         let b = daffine(&then.fwd);
-        Transform::from_daffine(b * a).unwrap_or(*self)
+        Transform::from_daffine(b * a)
     }
 
     /// The inverse map.

@@ -172,7 +172,9 @@ fn instanced(p: &ShapeParams, (axis, deg, s, t, t_exp): (DVec3, f64, DVec3, DVec
     let xf = Transform::scale(s.as_vec3())
         .unwrap()
         .then(&Transform::rotate(axis.as_vec3(), deg).unwrap())
-        .then(&Transform::translate((t * size * 10f64.powf(t_exp)).as_vec3()));
+        .unwrap()
+        .then(&Transform::translate((t * size * 10f64.powf(t_exp)).as_vec3()).unwrap())
+        .unwrap();
     let center = xf.point(inner.center.as_vec3()).as_dvec3();
     let kappa = s.max_element() / s.min_element();
     Subject {

@@ -312,7 +312,9 @@ impl SphereCase {
         Transform::scale(Vec3::splat(self.scale))
             .unwrap()
             .then(&Transform::rotate(self.axis, self.degrees).unwrap())
-            .then(&Transform::translate(self.center))
+            .unwrap()
+            .then(&Transform::translate(self.center).unwrap())
+            .unwrap()
     }
 }
 
@@ -635,7 +637,9 @@ fn from_rows_matches_the_composition() {
         let composed = Transform::scale(s)
             .unwrap()
             .then(&Transform::rotate(axis, degrees).unwrap())
-            .then(&Transform::translate(tr));
+            .unwrap()
+            .then(&Transform::translate(tr).unwrap())
+            .unwrap();
         // The same map written out: p ↦ R·(S·p) + t, R the exact f64 rotation.
         let rot = DMat3::from_axis_angle(d(axis).normalize(), degrees.to_radians());
         let m = rot * DMat3::from_diagonal(d(s));
@@ -671,7 +675,7 @@ fn then_applies_self_first() {
     for _ in 0..2000 {
         let (a, b) = (Affine::random(&mut rng, true, true), Affine::random(&mut rng, true, true));
         let (ta, tb) = (a.transform(), b.transform());
-        let ab = ta.then(&tb);
+        let ab = ta.then(&tb).unwrap();
         let p = rng.vec32(10.0);
         let exact = b.point(a.point(p));
         let wrong = a.point(b.point(p));
@@ -692,7 +696,8 @@ fn then_applies_self_first() {
 /// classic mistake) would not be: the test data can tell them apart.
 #[test]
 fn normals_use_the_inverse_transpose() {
-    let t = Transform::scale(Vec3::new(4.0, 1.0, 0.25)).unwrap().then(&Transform::rotate(Vec3::Z, 30.0).unwrap());
+    let t =
+        Transform::scale(Vec3::new(4.0, 1.0, 0.25)).unwrap().then(&Transform::rotate(Vec3::Z, 30.0).unwrap()).unwrap();
     let n = Vec3::new(1.0, 1.0, 1.0).normalize();
     let tangent = Vec3::new(1.0, -1.0, 0.0);
     assert!(t.normal(n).dot(t.vector(tangent)).abs() <= 1e-6 * t.vector(tangent).length());

@@ -114,9 +114,7 @@ pub fn generate(scene: &Scene, kind: RayKind, n: usize, seed: u64) -> Vec<Ray> {
             RayKind::Primary => view.ray(i),
             RayKind::Random => {
                 let grown = Aabb { min: b.min - b.extent() * 0.1, max: b.max + b.extent() * 0.1 };
-                let mut point = || {
-                    grown.min + Vec3::new(rng.next(), rng.next(), rng.next()) * (grown.max - grown.min)
-                };
+                let mut point = || grown.min + Vec3::new(rng.next(), rng.next(), rng.next()) * (grown.max - grown.min);
                 let (p, q) = (point(), point());
                 Ray::new(p, q - p)
             }

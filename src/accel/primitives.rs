@@ -117,9 +117,10 @@ impl Primitives for TriangleMesh {
     }
 
     fn plane(&self, i: usize) -> Option<(Vec3, f32)> {
-        let [a, b, c] = self.triangle(i);
-        let n = (b - a).cross(c - a).try_normalize()?;
-        Some((n, n.dot(a)))
+        // In f64: the f32 cross product of a needle can be subnormal or zero.
+        let [a, b, c] = self.triangle(i).map(Vec3::as_dvec3);
+        let n = (b - a).cross(c - a).try_normalize()?.as_vec3();
+        Some((n, n.dot(a.as_vec3())))
     }
 
     fn polygon(&self, i: usize) -> Option<[Vec3; 3]> {

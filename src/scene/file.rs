@@ -255,10 +255,11 @@ fn build_transform(t: TransformDesc) -> Result<Transform, String> {
         let rot = Transform::rotate(v3(r.axis), r.degrees)
             .filter(|_| r.degrees.is_finite())
             .ok_or_else(|| "transform: rotate needs a non-zero axis and finite degrees".to_string())?;
-        out = out.then(&rot);
+        out = out.then(&rot).ok_or_else(|| "transform: scale then rotate overflows".to_string())?;
     }
     if let Some(tr) = t.translate {
-        out = out.then(&Transform::translate(point("translate", tr)?));
+        let tr = Transform::translate(point("translate", tr)?).ok_or_else(|| "transform: bad translate".to_string())?;
+        out = out.then(&tr).ok_or_else(|| "transform: the composed transform overflows".to_string())?;
     }
     Ok(out)
 }
