@@ -12,6 +12,7 @@
 //! Accept a changed snapshot with `INSTA_UPDATE=always cargo test --test snapshot`
 //! after reading the diff.
 
+use lancer::accel::AccelKind;
 use lancer::scene::{Geometry, Scene, parse_scene};
 use lancer::{Camera, Shape, glam::Vec3};
 use std::fmt::Write;
@@ -81,7 +82,7 @@ fn scene() -> Scene {
     ));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
     std::fs::write(dir.join("gable.obj"), GABLE_OBJ).expect("the mesh file");
-    let scene = parse_scene(SCENE, &dir.join("snapshot.toml")).expect("the snapshot scene parses");
+    let scene = parse_scene(SCENE, &dir.join("snapshot.toml"), AccelKind::Auto).expect("the snapshot scene parses");
     std::fs::remove_dir_all(&dir).ok();
     scene
 }
@@ -127,7 +128,7 @@ fn kind(g: &Geometry) -> String {
         Geometry::Triangle(_) => "triangle".into(),
         Geometry::ConvexPolygon(_) => "convex polygon".into(),
         Geometry::Polygon(_) => "polygon".into(),
-        Geometry::Mesh(m) => format!("mesh of {} triangles", m.triangle_count()),
+        Geometry::Mesh(m) => format!("mesh of {} triangles", m.primitives().triangle_count()),
         Geometry::Instance(i) => format!("instance of {}", kind(i.shape())),
     }
 }

@@ -11,6 +11,7 @@
 
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
+use lancer::accel::AccelKind;
 use lancer::glam::Vec3;
 use lancer::scene::{Scene, load_scene_or_mesh};
 use lancer::{Aabb, Ray, Shape, orthonormal_basis};
@@ -48,7 +49,7 @@ pub enum RayKind {
 
 /// Runs `lancer gen`.
 pub fn run(args: &GenArgs) -> Result<(), CliError> {
-    let scene = load_scene_or_mesh(&args.scene)?;
+    let scene = load_scene_or_mesh(&args.scene, AccelKind::Auto)?;
     let rays = generate(&scene, args.kind, args.n as usize, args.seed);
     std::fs::write(&args.out, lancer::io::encode_rays(&rays)).map_err(|e| CliError::file(&args.out, e))?;
     eprintln!("wrote {} {:?} rays for {} primitives", rays.len(), args.kind, scene.primitive_count());

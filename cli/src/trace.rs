@@ -10,11 +10,20 @@
 
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
+use lancer::accel::AccelKind;
 use lancer::io::{HitRecord, encode_hits, encode_occlusion, read_rays};
 use lancer::scene::load_scene_or_mesh;
 use lancer::{Ray, Shape};
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// Parses an `--accel` name.
+pub fn parse_accel(name: &str) -> Result<AccelKind, String> {
+    AccelKind::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = AccelKind::ALL.iter().map(|k| k.name()).chain(["auto"]).collect();
+        format!("unknown accelerator `{name}` (expected one of: {})", names.join(", "))
+    })
+}
 
 /// Arguments of `lancer trace`.
 #[derive(Args)]
@@ -35,6 +44,9 @@ pub struct TraceArgs {
     /// Print one JSON line of figures instead of a sentence.
     #[arg(long)]
     json: bool,
+    /// The accelerator for every mesh and for the scene's top level.
+    #[arg(long, default_value = "auto", value_parser = parse_accel)]
+    accel: AccelKind,
 }
 
 /// The query `lancer trace` answers.
@@ -57,13 +69,12 @@ impl Query {
 
 /// Runs `lancer trace`.
 pub fn run(args: &TraceArgs) -> Result<(), CliError> {
-    let scene = load_scene_or_mesh(&args.scene)?;
+    let scene = load_scene_or_mesh(&args.scene, args.accel)?;
     let rays = read_rays(&args.rays)?;
-
-    let build_start = Instant::now();
-    // Brute force for now: the accelerators plug in here with `--accel`.
+    // The loader built every accelerator; its clock covers exactly that.
+    let stats = scene.accel_stats();
+    let build_ms = stats.build_seconds * 1e3;
     let accel = &scene;
-    let build_ms = build_start.elapsed().as_secs_f64() * 1e3;
 
     let (bytes, hits, best) = match args.query {
         Query::Closest => {
@@ -84,7 +95,7 @@ pub fn run(args: &TraceArgs) -> Result<(), CliError> {
     let mrays = if best > 0.0 { rays.len() as f64 / best / 1e6 } else { 0.0 };
     if args.json {
         let line = serde_json::json!({
-            "accel": "brute",
+            "accel": args.accel.name(),
             "query": args.query.name(),
             "primitives": scene.primitive_count(),
             "rays": rays.len(),
@@ -92,12 +103,21 @@ pub fn run(args: &TraceArgs) -> Result<(), CliError> {
             "build_ms": round(build_ms, 3),
             "best_trace_s": round(best, 6),
             "mrays_per_s": round(mrays, 4),
+            "structure": stats.name,
+            "nodes": stats.nodes,
+            "leaves": stats.leaves,
+            "depth": stats.depth,
+            "references": stats.references,
+            "refs_per_prim": round(stats.refs_per_prim(), 4),
+            "max_leaf": stats.max_leaf,
+            "bytes": stats.bytes,
         });
         println!("{line}");
     } else {
         println!(
-            "{} {} rays against {} primitives: {hits} {}, best pass {best:.4} s ({mrays:.3} Mrays/s), wrote {}",
+            "{} ({}) {} rays against {} primitives: {hits} {}, best pass {best:.4} s ({mrays:.3} Mrays/s), wrote {}",
             args.query.name(),
+            stats.name,
             rays.len(),
             scene.primitive_count(),
             if args.query == Query::Closest { "hits" } else { "occluded" },

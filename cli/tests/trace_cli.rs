@@ -50,7 +50,7 @@ fn traces_the_octahedron_and_writes_the_formats() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let keys: Vec<&str> = json.as_object().unwrap().keys().map(String::as_str).collect();
-    assert_eq!(keys, ["accel", "query", "primitives", "rays", "hits", "build_ms", "best_trace_s", "mrays_per_s"]);
+    assert_eq!(keys[..8], ["accel", "query", "primitives", "rays", "hits", "build_ms", "best_trace_s", "mrays_per_s"]);
     assert_eq!(
         (json["primitives"].as_u64(), json["rays"].as_u64(), json["hits"].as_u64()),
         (Some(8), Some(3), Some(1))

@@ -24,8 +24,9 @@
 //! has triangles. Later sections (camera, lights, materials) join this file.
 
 use super::{Geometry, Scene};
+use crate::accel::AccelKind;
 use crate::io::{InputError, load_obj};
-use crate::{ConvexPolygon, Disk, FillRule, Instance, Plane, Polygon, Sphere, Transform, Triangle, TriangleMesh};
+use crate::{ConvexPolygon, Disk, FillRule, Instance, Plane, Polygon, Sphere, Transform, Triangle};
 use glam::{DVec3, Vec3};
 use serde::Deserialize;
 use std::boxed::Box;
@@ -33,7 +34,6 @@ use std::collections::HashMap;
 use std::format;
 use std::path::{Path, PathBuf};
 use std::string::{String, ToString};
-use std::sync::Arc;
 use std::vec::Vec;
 use toml::Spanned;
 
@@ -87,28 +87,32 @@ struct RotateDesc {
     degrees: f64,
 }
 
-/// Loads a scene file (meshes relative to its directory).
-pub fn load_scene(path: &Path) -> Result<Scene, InputError> {
+/// Loads a scene file (meshes relative to its directory); every mesh and the top
+/// level are accelerated by `accel`.
+pub fn load_scene(path: &Path, accel: AccelKind) -> Result<Scene, InputError> {
     let bytes = std::fs::read(path).map_err(|e| InputError::new(path, e.to_string()))?;
     let text = String::from_utf8(bytes).map_err(|_| InputError::new(path, "not UTF-8"))?;
-    parse_scene(&text, path)
+    parse_scene(&text, path, accel)
 }
 
-/// Loads an `.obj` mesh as a one-object scene or a `.toml` scene file.
-pub fn load_scene_or_mesh(path: &Path) -> Result<Scene, InputError> {
+/// Loads an `.obj` mesh as a one-object scene or a `.toml` scene file, accelerated
+/// by `accel`.
+pub fn load_scene_or_mesh(path: &Path, accel: AccelKind) -> Result<Scene, InputError> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("obj") => {
             let mut scene = Scene::new();
-            scene.push(Geometry::Mesh(Arc::new(load_obj(path)?)));
+            scene.push(Geometry::mesh(load_obj(path)?, accel));
+            scene.accelerate(accel);
             Ok(scene)
         }
-        Some("toml") => load_scene(path),
+        Some("toml") => load_scene(path, accel),
         _ => Err(InputError::new(path, "unknown scene type: expected an .obj mesh or a .toml scene file")),
     }
 }
 
 /// Parses scene-file text; `path` names the file in errors and anchors mesh paths.
-pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
+/// Meshes and the top level are accelerated by `accel`.
+pub fn parse_scene(text: &str, path: &Path, accel: AccelKind) -> Result<Scene, InputError> {
     let line_of = |offset: usize| text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1;
     let desc: SceneDesc = toml::from_str(text).map_err(|e| {
         let message = e.message().replace('\n', " ");
@@ -118,21 +122,23 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
         }
     })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut meshes: HashMap<PathBuf, Arc<TriangleMesh>> = HashMap::new();
+    let mut meshes: HashMap<PathBuf, Geometry> = HashMap::new();
     let mut scene = Scene::new();
     for object in desc.object {
         let line = line_of(object.span().start);
         let err = |m: String| InputError::at(path, line, m);
-        let (geometry, transform) = build_object(object.into_inner(), &base, &mut meshes).map_err(|e| match e {
-            BuildError::Message(m) => err(m),
-            BuildError::Input(e) => e,
-        })?;
+        let (geometry, transform) =
+            build_object(object.into_inner(), &base, accel, &mut meshes).map_err(|e| match e {
+                BuildError::Message(m) => err(m),
+                BuildError::Input(e) => e,
+            })?;
         let geometry = match transform {
             Some(t) => Geometry::Instance(Box::new(Instance::new(geometry, t))),
             None => geometry,
         };
         scene.push(geometry);
     }
+    scene.accelerate(accel);
     Ok(scene)
 }
 
@@ -183,7 +189,8 @@ fn point(name: &str, a: V3) -> Result<Vec3, String> {
 fn build_object(
     desc: ObjectDesc,
     base: &Path,
-    meshes: &mut HashMap<PathBuf, Arc<TriangleMesh>>,
+    accel: AccelKind,
+    meshes: &mut HashMap<PathBuf, Geometry>,
 ) -> Result<(Geometry, Option<Transform>), BuildError> {
     let (geometry, transform) = match desc {
         ObjectDesc::Sphere { center, radius, transform } => {
@@ -221,15 +228,17 @@ fn build_object(
         }
         ObjectDesc::Mesh { file, transform } => {
             let mesh_path = base.join(&file);
+            // Loaded and accelerated once however often the file is named (the
+            // clone shares the Arc).
             let mesh = match meshes.get(&mesh_path) {
                 Some(m) => m.clone(),
                 None => {
-                    let m = Arc::new(load_obj(&mesh_path).map_err(BuildError::Input)?);
+                    let m = Geometry::mesh(load_obj(&mesh_path).map_err(BuildError::Input)?, accel);
                     meshes.insert(mesh_path, m.clone());
                     m
                 }
             };
-            (Geometry::Mesh(mesh), transform)
+            (mesh, transform)
         }
     };
     let transform = transform.map(build_transform).transpose()?;
@@ -270,7 +279,7 @@ mod tests {
     use crate::{Ray, Shape};
 
     fn parse(text: &str) -> Result<Scene, InputError> {
-        parse_scene(text, Path::new("test.toml"))
+        parse_scene(text, Path::new("test.toml"), AccelKind::Auto)
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The closed set of shapes a scene holds, dispatched by `match` (no vtable in the
 //! inner loop, and `Clone` for free).
 
+use crate::accel::{AccelKind, Accelerated, AnyAccel};
 use crate::{Aabb, ConvexPolygon, Disk, Hit, Instance, Plane, Polygon, Ray, Shape, Sphere, Triangle, TriangleMesh};
 use alloc::boxed::Box;
 use alloc::sync::Arc;
@@ -21,10 +22,21 @@ pub enum Geometry {
     ConvexPolygon(ConvexPolygon),
     /// A general polygon.
     Polygon(Polygon),
-    /// A triangle mesh, shared (instancing the same mesh costs no copy).
-    Mesh(Arc<TriangleMesh>),
+    /// A triangle mesh with its own accelerator, shared: instancing the same mesh
+    /// costs neither a copy nor a second build.
+    Mesh(Arc<AccelMesh>),
     /// A shape placed by a transform.
     Instance(Box<Instance<Geometry>>),
+}
+
+/// A triangle mesh with the accelerator chosen for it.
+pub type AccelMesh = Accelerated<TriangleMesh, AnyAccel>;
+
+impl Geometry {
+    /// A mesh object, accelerated by `kind`.
+    pub fn mesh(mesh: TriangleMesh, kind: AccelKind) -> Geometry {
+        Geometry::Mesh(Arc::new(Accelerated::with_config(mesh, &kind)))
+    }
 }
 
 macro_rules! dispatch {

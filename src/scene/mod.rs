@@ -10,29 +10,75 @@ mod geometry;
 
 #[cfg(feature = "scene")]
 pub use file::{load_scene, load_scene_or_mesh, parse_scene};
-pub use geometry::Geometry;
+pub use geometry::{AccelMesh, Geometry};
 
+use crate::accel::{Accel, AccelKind, AccelStats, AnyAccel};
 use crate::{Aabb, Hit, Ray, Shape};
 use alloc::vec::Vec;
 use glam::Vec3;
 
-/// Objects with their primitive-id ranges.
+/// Objects with their primitive-id ranges, and optionally a top-level accelerator
+/// over the objects (each mesh object carries its own: the two-level structure).
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
     objects: Vec<Geometry>,
     /// `first_prim[k]` is object k's first id; one more entry holds the total.
     first_prim: Vec<u32>,
     bounds: Aabb,
+    accel: Option<AnyAccel>,
 }
 
 impl Scene {
     /// The empty scene.
     pub fn new() -> Scene {
-        Scene { objects: Vec::new(), first_prim: alloc::vec![0], bounds: Aabb::EMPTY }
+        Scene { objects: Vec::new(), first_prim: alloc::vec![0], bounds: Aabb::EMPTY, accel: None }
     }
 
-    /// Appends an object; its ids follow those already in the scene.
+    /// Builds the top-level accelerator over the objects (replacing any). Until
+    /// then, and after any [`Scene::push`], queries visit every object.
+    pub fn accelerate(&mut self, kind: AccelKind) {
+        self.accel = None;
+        self.accel = Some(AnyAccel::build(self, &kind));
+    }
+
+    /// The statistics of all the scene's accelerators together: the top level and
+    /// every distinct mesh's (a mesh instanced many times counts once). Sizes and
+    /// build times add up; depth is the top level's plus the deepest mesh's.
+    pub fn accel_stats(&self) -> AccelStats {
+        let mut total = self.accel.as_ref().map(Accel::<Scene>::stats).unwrap_or_default();
+        let mut seen: Vec<*const AccelMesh> = Vec::new();
+        let mut deepest = 0;
+        let mut stack: Vec<&Geometry> = self.objects.iter().collect();
+        while let Some(g) = stack.pop() {
+            match g {
+                Geometry::Instance(i) => stack.push(i.shape()),
+                Geometry::Mesh(m) if !seen.contains(&alloc::sync::Arc::as_ptr(m)) => {
+                    seen.push(alloc::sync::Arc::as_ptr(m));
+                    let s = Accel::<crate::TriangleMesh>::stats(m.accel());
+                    if total.name.is_empty() || total.name == "brute" {
+                        total.name = s.name;
+                    }
+                    total.nodes += s.nodes;
+                    total.leaves += s.leaves;
+                    total.references += s.references;
+                    total.primitives += s.primitives;
+                    total.max_leaf = total.max_leaf.max(s.max_leaf);
+                    total.bytes += s.bytes;
+                    total.build_seconds += s.build_seconds;
+                    deepest = deepest.max(s.depth);
+                }
+                _ => {}
+            }
+        }
+        total.depth += deepest;
+        total.primitives = self.primitive_count() as usize;
+        total
+    }
+
+    /// Appends an object; its ids follow those already in the scene. Drops the
+    /// top-level accelerator (call [`Scene::accelerate`] again).
     pub fn push(&mut self, object: Geometry) {
+        self.accel = None;
         if self.first_prim.is_empty() {
             self.first_prim.push(0);
         }
@@ -111,6 +157,9 @@ impl Shape for Scene {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        if let Some(a) = &self.accel {
+            return a.intersect(self, ray);
+        }
         let mut r = *ray;
         let mut best = None;
         for (k, object) in self.objects.iter().enumerate() {
@@ -124,6 +173,9 @@ impl Shape for Scene {
     }
 
     fn occluded(&self, ray: &Ray) -> bool {
+        if let Some(a) = &self.accel {
+            return a.occluded(self, ray);
+        }
         self.objects.iter().any(|o| o.occluded(ray))
     }
 
