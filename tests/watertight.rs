@@ -22,6 +22,7 @@
 //! 10⁶-ray test and prints the counts.
 
 use glam::{DVec3, Vec3};
+use lancer::accel::{AccelKind, Accelerated, AnyAccel};
 use lancer::procedural::icosphere;
 use lancer::{Ray, Shape, TriangleMesh};
 use std::collections::HashMap;
@@ -270,6 +271,27 @@ fn no_leaks_small() {
 fn no_leaks_in_a_million_rays() {
     let c = run(125_000, TriangleMesh::clone);
     assert_tight(&c, 1_000_000);
+}
+
+/// Watertightness must survive every accelerator: a structure that culls a node or
+/// cell the ray only grazes (a shared edge on a cell boundary) leaks exactly here.
+#[test]
+fn no_leaks_small_through_every_accelerator() {
+    for kind in AccelKind::ALL {
+        println!("accelerator {}", kind.name());
+        let c = run(1_000, |m| Accelerated::<TriangleMesh, AnyAccel>::with_config(m.clone(), &kind));
+        assert_tight(&c, 8_000);
+    }
+}
+
+#[test]
+#[ignore = "10^6 rays per accelerator: run in release (cargo test --release --test watertight -- --ignored)"]
+fn no_leaks_in_a_million_rays_through_every_accelerator() {
+    for kind in AccelKind::ALL {
+        println!("accelerator {}", kind.name());
+        let c = run(125_000, |m| Accelerated::<TriangleMesh, AnyAccel>::with_config(m.clone(), &kind));
+        assert_tight(&c, 1_000_000);
+    }
 }
 
 /// The textbook Möller–Trumbore test in f32 with edges excluded: not watertight.

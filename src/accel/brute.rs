@@ -17,7 +17,7 @@ impl<P: Primitives + ?Sized> Accel<P> for BruteForce {
 
     fn build(prims: &P, _: &()) -> Self {
         let (live, secs) = super::stats::timed(|| {
-            (0..prims.len()).filter(|&i| !prims.bounds(i).is_empty()).map(|i| i as u32).collect::<Vec<u32>>()
+            (0..prims.len()).filter(|&i| !prims.prim_bounds(i).is_empty()).map(|i| i as u32).collect::<Vec<u32>>()
         });
         let stats = AccelStats {
             name: "brute",
@@ -39,7 +39,7 @@ impl<P: Primitives + ?Sized> Accel<P> for BruteForce {
         let mut best = None;
         for &i in &self.live {
             counters::prim_test();
-            if let Some(h) = prims.intersect(i as usize, &prepared, t_max) {
+            if let Some(h) = prims.prim_intersect(i as usize, &prepared, t_max) {
                 t_max = h.t;
                 best = Some(h);
             }
@@ -51,7 +51,7 @@ impl<P: Primitives + ?Sized> Accel<P> for BruteForce {
         let Some(prepared) = prims.prepare(ray) else { return false };
         self.live.iter().any(|&i| {
             counters::prim_test();
-            prims.occluded(i as usize, &prepared, ray.t_max)
+            prims.prim_occluded(i as usize, &prepared, ray.t_max)
         })
     }
 

@@ -95,7 +95,7 @@ impl<P: Primitives, A: Accel<P>> crate::Shape for Accelerated<P, A> {
     }
 
     fn shading_normal(&self, hit: &Hit) -> glam::Vec3 {
-        self.prims.shading_normal(hit)
+        self.prims.prim_shading_normal(hit)
     }
 
     fn primitive_count(&self) -> u32 {

@@ -31,7 +31,7 @@ impl PrimInfo {
             scene: Aabb::EMPTY,
         };
         for i in 0..n {
-            let b = prims.bounds(i);
+            let b = prims.prim_bounds(i);
             // An empty (or NaN) box cannot be hit: leave the primitive out.
             let c = if b.is_empty() {
                 Vec3::ZERO

@@ -24,11 +24,11 @@ pub trait Primitives {
 
     /// A conservative box of primitive `i`: empty if it can never be hit, infinite
     /// in some axis if it is unbounded (a plane).
-    fn bounds(&self, i: usize) -> Aabb;
+    fn prim_bounds(&self, i: usize) -> Aabb;
 
     /// The box of everything.
     fn total_bounds(&self) -> Aabb {
-        (0..self.len()).fold(Aabb::EMPTY, |b, i| b.union(self.bounds(i)))
+        (0..self.len()).fold(Aabb::EMPTY, |b, i| b.union(self.prim_bounds(i)))
     }
 
     /// Prepares a ray; `None` for an invalid ray ([`Ray::is_valid`]), which misses.
@@ -37,11 +37,11 @@ pub trait Primitives {
     /// The closest hit of primitive `i` with t in (t_min, `t_max`). `Hit::prim` is
     /// the id the set reports for it (`i` for a mesh; offset ids for a scene) and
     /// the normal may be left for [`Primitives::finish`].
-    fn intersect(&self, i: usize, ray: &Self::Prepared, t_max: f32) -> Option<Hit>;
+    fn prim_intersect(&self, i: usize, ray: &Self::Prepared, t_max: f32) -> Option<Hit>;
 
     /// Whether primitive `i` is hit with t in (t_min, `t_max`).
-    fn occluded(&self, i: usize, ray: &Self::Prepared, t_max: f32) -> bool {
-        self.intersect(i, ray, t_max).is_some()
+    fn prim_occluded(&self, i: usize, ray: &Self::Prepared, t_max: f32) -> bool {
+        self.prim_intersect(i, ray, t_max).is_some()
     }
 
     /// Completes the winning hit (its normal) for the original ray.
@@ -52,7 +52,7 @@ pub trait Primitives {
     /// The box of the part of primitive `i` inside `clip` (k-d tree split
     /// clipping); at least conservative: the default is `bounds(i) ∩ clip`.
     fn clipped_bounds(&self, i: usize, clip: &Aabb) -> Aabb {
-        self.bounds(i).intersection(*clip)
+        self.prim_bounds(i).intersection(*clip)
     }
 
     /// The supporting plane `(unit normal n, offset d)` with n·p = d for planar
@@ -74,7 +74,7 @@ pub trait Primitives {
     }
 
     /// The shading normal at a hit the set reported.
-    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+    fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {
         hit.normal
     }
 }
@@ -86,7 +86,7 @@ impl Primitives for TriangleMesh {
         self.triangle_count()
     }
 
-    fn bounds(&self, i: usize) -> Aabb {
+    fn prim_bounds(&self, i: usize) -> Aabb {
         Aabb::from_points(self.triangle(i))
     }
 
@@ -99,7 +99,7 @@ impl Primitives for TriangleMesh {
     }
 
     #[inline(always)]
-    fn intersect(&self, i: usize, ray: &WatertightRay, t_max: f32) -> Option<Hit> {
+    fn prim_intersect(&self, i: usize, ray: &WatertightRay, t_max: f32) -> Option<Hit> {
         let [a, b, c] = self.triangle(i);
         let mut r = *ray;
         r.t_max = t_max;
@@ -127,7 +127,7 @@ impl Primitives for TriangleMesh {
         Some(self.triangle(i))
     }
 
-    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+    fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {
         Shape::shading_normal(self, hit)
     }
 }
@@ -201,7 +201,7 @@ impl<S: Shape> Primitives for ShapeList<S> {
         self.shapes.len()
     }
 
-    fn bounds(&self, i: usize) -> Aabb {
+    fn prim_bounds(&self, i: usize) -> Aabb {
         self.bounds[i]
     }
 
@@ -209,17 +209,17 @@ impl<S: Shape> Primitives for ShapeList<S> {
         ray.is_valid().then_some(*ray)
     }
 
-    fn intersect(&self, i: usize, ray: &Ray, t_max: f32) -> Option<Hit> {
+    fn prim_intersect(&self, i: usize, ray: &Ray, t_max: f32) -> Option<Hit> {
         let mut h = self.shapes[i].intersect(&Ray { t_max, ..*ray })?;
         h.prim = i as u32;
         Some(h)
     }
 
-    fn occluded(&self, i: usize, ray: &Ray, t_max: f32) -> bool {
+    fn prim_occluded(&self, i: usize, ray: &Ray, t_max: f32) -> bool {
         self.shapes[i].occluded(&Ray { t_max, ..*ray })
     }
 
-    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+    fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {
         match self.shapes.get(hit.prim as usize) {
             Some(s) => s.shading_normal(&Hit { prim: 0, ..*hit }),
             None => hit.normal,

@@ -118,7 +118,7 @@ impl crate::accel::Primitives for Scene {
         self.objects.len()
     }
 
-    fn bounds(&self, i: usize) -> Aabb {
+    fn prim_bounds(&self, i: usize) -> Aabb {
         self.objects[i].bounds()
     }
 
@@ -131,14 +131,14 @@ impl crate::accel::Primitives for Scene {
     }
 
     #[inline]
-    fn intersect(&self, i: usize, ray: &Ray, t_max: f32) -> Option<Hit> {
+    fn prim_intersect(&self, i: usize, ray: &Ray, t_max: f32) -> Option<Hit> {
         let mut h = self.objects[i].intersect(&Ray { t_max, ..*ray })?;
         h.prim += self.first_prim[i];
         Some(h)
     }
 
     #[inline]
-    fn occluded(&self, i: usize, ray: &Ray, t_max: f32) -> bool {
+    fn prim_occluded(&self, i: usize, ray: &Ray, t_max: f32) -> bool {
         self.objects[i].occluded(&Ray { t_max, ..*ray })
     }
 
@@ -146,7 +146,7 @@ impl crate::accel::Primitives for Scene {
         self.primitive_count()
     }
 
-    fn shading_normal(&self, hit: &Hit) -> Vec3 {
+    fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {
         Shape::shading_normal(self, hit)
     }
 }

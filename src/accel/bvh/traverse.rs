@@ -12,7 +12,7 @@ pub(super) fn intersect<P: Primitives + ?Sized>(bvh: &Bvh, prims: &P, ray: &Ray)
     let mut best: Option<Hit> = None;
     for &i in &bvh.unbounded {
         counters::prim_test();
-        if let Some(h) = prims.intersect(i as usize, &prepared, t_max) {
+        if let Some(h) = prims.prim_intersect(i as usize, &prepared, t_max) {
             t_max = h.t;
             best = Some(h);
         }
@@ -34,7 +34,7 @@ pub(super) fn intersect<P: Primitives + ?Sized>(bvh: &Bvh, prims: &P, ray: &Ray)
         if n.count > 0 {
             for &r in &bvh.refs[n.offset as usize..(n.offset + n.count) as usize] {
                 counters::prim_test();
-                if let Some(h) = prims.intersect(r as usize, &prepared, t_max) {
+                if let Some(h) = prims.prim_intersect(r as usize, &prepared, t_max) {
                     t_max = h.t;
                     best = Some(h);
                 }
@@ -80,7 +80,7 @@ pub(super) fn intersect<P: Primitives + ?Sized>(bvh: &Bvh, prims: &P, ray: &Ray)
 pub(super) fn occluded<P: Primitives + ?Sized>(bvh: &Bvh, prims: &P, ray: &Ray) -> bool {
     let Some(prepared) = prims.prepare(ray) else { return false };
     let t_max = ray.t_max;
-    if bvh.unbounded.iter().any(|&i| prims.occluded(i as usize, &prepared, t_max)) {
+    if bvh.unbounded.iter().any(|&i| prims.prim_occluded(i as usize, &prepared, t_max)) {
         return true;
     }
     let nodes = &bvh.nodes;
@@ -97,7 +97,7 @@ pub(super) fn occluded<P: Primitives + ?Sized>(bvh: &Bvh, prims: &P, ray: &Ray) 
         if n.count > 0 {
             for &r in &bvh.refs[n.offset as usize..(n.offset + n.count) as usize] {
                 counters::prim_test();
-                if prims.occluded(r as usize, &prepared, t_max) {
+                if prims.prim_occluded(r as usize, &prepared, t_max) {
                     return true;
                 }
             }
