@@ -3,6 +3,7 @@
 //! Every failure is one line on stderr, `lancer: error: FILE[:LINE]: cause`, and
 //! exit status 2 (usage errors too, as clap reports them). Success is status 0.
 
+mod bench;
 mod error;
 mod raygen;
 mod trace;
@@ -23,6 +24,8 @@ enum Command {
     Trace(trace::TraceArgs),
     /// Generate a ray file: camera, random, diffuse-bounce or shadow rays for a scene.
     Gen(raygen::GenArgs),
+    /// Compare accelerators: build time, memory, Mrays/s per mesh and ray kind.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Trace(args) => trace::run(&args),
         Command::Gen(args) => raygen::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
