@@ -6,8 +6,9 @@
 //! it should have entered, or by stopping too early. Hence the strict contract:
 //! - hit/miss agree exactly;
 //! - t agrees bit for bit with the same primitive, or the accelerator reports a tie:
-//!   another primitive, checked to be a genuine hit at the reported t, at most
-//!   `TIE_ULPS` ulps beyond brute force's t. Ties arise between coplanar or
+//!   another primitive, checked to be a genuine hit at the reported t, beyond
+//!   brute force's t by at most the triangle test's error bound (`tie_tolerance`).
+//!   Ties arise between coplanar or
 //!   identical primitives, whose computed t differ by rounding: a box whose entry t
 //!   rounds one ulp past the current best hit is rightly culled (Ize's bound is on
 //!   exact distances), though its triangle's own rounded t would be one ulp
@@ -148,7 +149,7 @@ fn compare<P: Primitives, A: Accel<P>>(prims: &P, accel: &A, rays: &[Ray]) -> Re
             (None, None) => {}
             (Some(w), Some(g)) => {
                 let same = w.t.to_bits() == g.t.to_bits() && w.prim == g.prim;
-                let tie = g.t >= w.t && ulps_between(w.t, g.t) <= TIE_ULPS && is_hit_at(prims, ray, g);
+                let tie = g.t >= w.t && g.t - w.t <= tie_tolerance(prims, ray, &w, &g) && is_hit_at(prims, ray, g);
                 if !same && !tie {
                     return Err(format!(
                         "{name}: ray {k} {ray:?}: t {} (prim {}) vs brute {} (prim {})",
@@ -165,13 +166,34 @@ fn compare<P: Primitives, A: Accel<P>>(prims: &P, accel: &A, rays: &[Ray]) -> Re
     Ok(())
 }
 
-/// How far (in ulps) an accelerator's t may lie beyond brute force's when it reports
-/// another primitive: the rounding spread of the triangle test's t between
-/// overlapping coplanar triangles (1–2 ulps seen), with margin.
-const TIE_ULPS: u32 = 8;
-
-fn ulps_between(a: f32, b: f32) -> u32 {
-    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs() as u32
+/// How far an accelerator's t may lie beyond brute force's when it reports another
+/// primitive (a tie). Both t are rounded values of nearly the same exact distance;
+/// the watertight test's t carries an error of a few u·R/|d| / cos θ, R the distance
+/// from the origin to the triangle's farthest vertex (helper measurements in
+/// tests/triangle.rs: ≤ 1.01 S). 16× that, for either primitive.
+fn tie_tolerance<P: Primitives>(prims: &P, ray: &Ray, a: &Hit, b: &Hit) -> f32 {
+    let reach = |h: &Hit| -> (f32, f32) {
+        let corners: Vec<Vec3> = match prims.polygon(h.prim as usize) {
+            Some(v) => v.to_vec(),
+            None => {
+                let bb = prims.prim_bounds(h.prim as usize);
+                (0..8)
+                    .map(|k| {
+                        Vec3::new(
+                            if k & 1 == 0 { bb.min.x } else { bb.max.x },
+                            if k & 2 == 0 { bb.min.y } else { bb.max.y },
+                            if k & 4 == 0 { bb.min.z } else { bb.max.z },
+                        )
+                    })
+                    .collect()
+            }
+        };
+        let r = corners.iter().map(|c| (*c - ray.origin).length()).fold(0.0, f32::max);
+        let cos = if h.normal == Vec3::ZERO { 1.0 } else { h.normal.dot(ray.dir.normalize()).abs() };
+        (r, cos.max(1e-3))
+    };
+    let ((ra, ca), (rb, cb)) = (reach(a), reach(b));
+    16.0 * f32::EPSILON * 0.5 * (ra / ca).max(rb / cb) / ray.dir.length()
 }
 
 /// Whether the reported tie is a real hit of that primitive at that t.
