@@ -1,6 +1,6 @@
 //! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
 
-use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Primitives};
+use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Primitives, WideBvh};
 use crate::{Hit, Ray};
 
 /// Which accelerator to build.
@@ -8,8 +8,11 @@ use crate::{Hit, Ray};
 pub enum AccelKind {
     /// Every primitive for every ray.
     Brute,
-    /// The SAH bounding volume hierarchy.
+    /// The best BVH for the set: the 4-wide [`WideBvh`] for triangle meshes, the
+    /// binary [`Bvh`] for everything else.
     Bvh,
+    /// The binary SAH BVH, whatever the primitives (for comparisons).
+    Bvh2,
     /// Brute force below [`AUTO_BRUTE_MAX`] primitives, else the best measured
     /// structure (the BVH: see `docs/accel.md` for the measurements).
     #[default]
@@ -21,13 +24,14 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 2] = [AccelKind::Brute, AccelKind::Bvh];
+    pub const ALL: [AccelKind; 3] = [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
         match self {
             AccelKind::Brute => "brute",
             AccelKind::Bvh => "bvh",
+            AccelKind::Bvh2 => "bvh2",
             AccelKind::Auto => "auto",
         }
     }
@@ -52,8 +56,10 @@ impl AccelKind {
 pub enum AnyAccel {
     /// Brute force.
     Brute(BruteForce),
-    /// BVH.
+    /// The binary BVH.
     Bvh(Bvh),
+    /// The 4-wide triangle BVH.
+    WideBvh(WideBvh),
 }
 
 macro_rules! dispatch {
@@ -61,6 +67,7 @@ macro_rules! dispatch {
         match $self {
             AnyAccel::Brute($a) => $e,
             AnyAccel::Bvh($a) => $e,
+            AnyAccel::WideBvh($a) => $e,
         }
     };
 }
@@ -71,6 +78,9 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
     fn build(prims: &P, kind: &AccelKind) -> AnyAccel {
         match kind.resolve(prims.len()) {
             AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
+            AccelKind::Bvh if prims.triangles().is_some() => {
+                AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))
+            }
             _ => AnyAccel::Bvh(Bvh::build(prims, &BvhConfig::default())),
         }
     }

@@ -14,12 +14,14 @@ pub mod counters;
 mod prim_info;
 mod primitives;
 mod stats;
+mod wide_bvh;
 
 pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};
 pub use brute::BruteForce;
 pub use bvh::{Bvh, BvhConfig, SahBuilder};
 pub use primitives::{Primitives, ShapeList};
 pub use stats::AccelStats;
+pub use wide_bvh::WideBvh;
 
 use crate::{Hit, Ray};
 

@@ -67,6 +67,13 @@ pub trait Primitives {
         None
     }
 
+    /// The set as a triangle mesh, if it is one: lets structures use layouts
+    /// specialised for triangles (e.g. [`WideBvh`](super::WideBvh)'s gathered
+    /// leaves).
+    fn triangles(&self) -> Option<&TriangleMesh> {
+        None
+    }
+
     /// How many primitive ids the set reports (≥ `len()` when an element, such as a
     /// mesh inside a scene, carries several).
     fn primitive_ids(&self) -> u32 {
@@ -125,6 +132,10 @@ impl Primitives for TriangleMesh {
 
     fn polygon(&self, i: usize) -> Option<[Vec3; 3]> {
         Some(self.triangle(i))
+    }
+
+    fn triangles(&self) -> Option<&TriangleMesh> {
+        Some(self)
     }
 
     fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {

@@ -1,195 +1,352 @@
-//! Top-down SAH construction.
+//! Top-down SAH construction of the binary tree.
 //!
 //! Cost of a split (MacDonald & Booth 1990), with unit primitive-test cost:
 //! C = C_t + (A_L·N_L + A_R·N_R) / A, against C_leaf = N. A node becomes a leaf when
 //! it is small enough (≤ `max_leaf`) and no split is cheaper, or at `max_depth`.
 //! A node whose centroids all coincide (many identical primitives) is halved by
 //! count, so such input still gives leaves of bounded size and a balanced tree.
+//!
+//! The binned builder (Wald 2007) makes two passes over a node's primitives: one
+//! that bins them on all three axes at once — gathering per bin the primitives'
+//! box, their centroids' box and their count — and one that partitions them. The
+//! children's boxes and centroid boxes come from the bins, so no pass is spent on
+//! bounds. Boxes are SIMD (`Vec3A`) throughout.
 
-use super::{Bvh, BvhConfig, Node, SahBuilder};
+use super::{Bvh, BvhConfig, MAX_DEPTH, Node, SahBuilder};
 use crate::Aabb;
 use crate::accel::prim_info::PrimInfo;
-use alloc::vec;
 use alloc::vec::Vec;
-use glam::Vec3;
+use glam::Vec3A;
+
+/// The most bins the binned builder uses per axis.
+pub const MAX_BINS: usize = 32;
+
+/// A primitive during the build: its box, and its number.
+#[derive(Clone, Copy, Debug)]
+struct PrimRef {
+    min: Vec3A,
+    max: Vec3A,
+    id: u32,
+}
+
+impl PrimRef {
+    /// Twice the centroid (the ½ cancels out of every comparison).
+    #[inline(always)]
+    fn center2(&self) -> Vec3A {
+        self.min + self.max
+    }
+}
+
+/// A SIMD box; `EMPTY` is the identity of `grow`.
+#[derive(Clone, Copy, Debug)]
+struct Box3 {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl Box3 {
+    const EMPTY: Box3 = Box3 { min: Vec3A::INFINITY, max: Vec3A::NEG_INFINITY };
+
+    #[inline(always)]
+    fn grow(&mut self, min: Vec3A, max: Vec3A) {
+        self.min = self.min.min(min);
+        self.max = self.max.max(max);
+    }
+
+    #[inline(always)]
+    fn union(self, o: Box3) -> Box3 {
+        Box3 { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+
+    #[inline(always)]
+    fn half_area(&self) -> f32 {
+        let e = (self.max - self.min).max(Vec3A::ZERO);
+        e.x * e.y + e.y * e.z + e.z * e.x
+    }
+
+    fn aabb(&self) -> Aabb {
+        Aabb { min: self.min.into(), max: self.max.into() }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Box3,
+    count: u32,
+}
+
+const EMPTY_BIN: Bin = Bin { bounds: Box3::EMPTY, count: 0 };
+
+/// The bins of all three axes, kept by the builder and reset per node (only as
+/// many as the node uses: most nodes are small).
+type Bins = [[Bin; MAX_BINS]; 3];
 
 pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
-    let mut refs = info.bounded.clone();
-    let mut nodes = Vec::with_capacity(2 * refs.len() / cfg.max_leaf.max(1) + 1);
-    if !refs.is_empty() {
-        let mut b = Builder { info, cfg, nodes: &mut nodes };
-        b.node(&mut refs, 0, 0);
-    }
-    nodes.shrink_to_fit();
+    let (nodes, refs) = build_binary(info, cfg);
     Bvh::from_parts(nodes, refs, info.unbounded.clone())
 }
 
-struct Builder<'a> {
-    info: &'a PrimInfo,
-    cfg: &'a BvhConfig,
-    nodes: &'a mut Vec<Node>,
+/// The binary tree, flattened depth-first, and the primitive numbers in leaf order.
+pub(crate) fn build_binary(info: &PrimInfo, cfg: &BvhConfig) -> (Vec<Node>, Vec<u32>) {
+    let mut prims: Vec<PrimRef> = info
+        .bounded
+        .iter()
+        .map(|&i| {
+            let b = info.bounds[i as usize];
+            PrimRef { min: b.min.into(), max: b.max.into(), id: i }
+        })
+        .collect();
+    let mut nodes = Vec::with_capacity(2 * prims.len() / cfg.max_leaf.max(1) + 1);
+    if !prims.is_empty() {
+        let (mut bounds, mut centers) = (Box3::EMPTY, Box3::EMPTY);
+        for p in &prims {
+            bounds.grow(p.min, p.max);
+            let c = p.center2();
+            centers.grow(c, c);
+        }
+        let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
+        let mut bins = alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]);
+        let mut b = Builder { cfg, max_depth, nodes: &mut nodes, bins: &mut bins };
+        b.node(&mut prims, 0, 0, bounds, centers);
+    }
+    nodes.shrink_to_fit();
+    (nodes, prims.iter().map(|p| p.id).collect())
 }
 
-/// A chosen split: the primitives going left come first after partitioning.
+struct Builder<'a> {
+    cfg: &'a BvhConfig,
+    max_depth: usize,
+    nodes: &'a mut Vec<Node>,
+    bins: &'a mut Bins,
+}
+
+/// A chosen split, with the children's boxes when the binned search knows them.
 struct Split {
     axis: usize,
     /// Binned: the first bin of the right side. Sweep: the count going left.
     at: usize,
     cost: f32,
+    /// The children's boxes (not their centroid boxes), when known.
+    children: Option<[Box3; 2]>,
+    /// Halve by count in the current order (all centroids coincide).
+    median: bool,
+}
+
+/// Bins for a node of `n` primitives: fewer than configured for small nodes, where
+/// the per-node cost of many empty bins would dominate.
+#[inline]
+fn bins_for(configured: u32, n: usize) -> usize {
+    (configured as usize).clamp(2, MAX_BINS).min(n.max(2))
 }
 
 impl Builder<'_> {
-    /// Builds the subtree of `refs` (which start at `first` in the final array).
-    fn node(&mut self, refs: &mut [u32], first: usize, depth: usize) {
+    /// Builds the subtree of `prims`, which start at `first` in the final order;
+    /// `bounds` is their box and `centers` the box of their (doubled) centroids.
+    fn node(&mut self, prims: &mut [PrimRef], first: usize, depth: usize, bounds: Box3, centers: Box3) {
         let idx = self.nodes.len();
-        self.nodes.push(Node::default());
-        let bounds = refs.iter().fold(Aabb::EMPTY, |b, &r| b.union(self.info.bounds[r as usize]));
-        let n = refs.len();
-        let leaf = |nodes: &mut Vec<Node>| {
-            nodes[idx] = Node { min: bounds.min.into(), offset: first as u32, max: bounds.max.into(), count: n as u32 }
-        };
-        if n <= 1 || depth + 1 >= self.cfg.max_depth.min(super::MAX_DEPTH) {
-            return leaf(self.nodes);
+        let n = prims.len();
+        let aabb = bounds.aabb();
+        self.nodes.push(Node { min: aabb.min.into(), offset: first as u32, max: aabb.max.into(), count: n as u32 });
+        if n <= 1 || depth + 1 >= self.max_depth {
+            return;
         }
-        let cb = refs.iter().fold(Aabb::EMPTY, |b, &r| b.grow(self.info.centroids[r as usize]));
         let split = match self.cfg.builder {
-            SahBuilder::Binned(bins) => self.binned_split(refs, &cb, &bounds, bins.clamp(2, 256) as usize),
-            SahBuilder::Sweep => self.sweep_split(refs, &bounds),
+            SahBuilder::Binned(bins) => binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.bins),
+            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg),
         };
-        let leaf_cost = n as f32;
-        let mid = match split {
-            Some(s) if n > self.cfg.max_leaf || s.cost < leaf_cost => self.partition(refs, &cb, &s),
-            Some(_) => return leaf(self.nodes),
-            None if n <= self.cfg.max_leaf => return leaf(self.nodes),
-            None => n / 2, // all centroids equal: halve by count
+        let split = match split {
+            Some(s) if n > self.cfg.max_leaf || s.cost < n as f32 => s,
+            None if n > self.cfg.max_leaf => median_split(prims),
+            _ => return, // stays a leaf
         };
-        let mid = if mid == 0 || mid == n { n / 2 } else { mid };
-        let (left, right) = refs.split_at_mut(mid);
-        self.node(left, first, depth + 1);
-        let right_idx = self.nodes.len();
-        self.node(right, first + mid, depth + 1);
-        self.nodes[idx] = Node { min: bounds.min.into(), offset: right_idx as u32, max: bounds.max.into(), count: 0 };
-    }
-
-    fn bin_of(c: f32, lo: f32, scale: f32, bins: usize) -> usize {
-        (((c - lo) * scale) as usize).min(bins - 1)
-    }
-
-    /// Wald 2007: centroids in `bins` equal bins per axis; the best of the bins−1
-    /// boundaries by SAH. `None` when the centroids coincide.
-    fn binned_split(&self, refs: &[u32], cb: &Aabb, bounds: &Aabb, bins: usize) -> Option<Split> {
-        let ext = cb.extent();
-        let parent_area = bounds.surface_area().max(f32::MIN_POSITIVE);
-        let mut best: Option<Split> = None;
-        let mut count = vec![0u32; bins];
-        let mut boxes = vec![Aabb::EMPTY; bins];
-        let mut right_area = vec![0.0f32; bins];
-        let mut right_count = vec![0u32; bins];
-        for axis in 0..3 {
-            if !(ext[axis] > 0.0) {
-                continue;
-            }
-            count.fill(0);
-            boxes.fill(Aabb::EMPTY);
-            let scale = bins as f32 / ext[axis];
-            for &r in refs {
-                let b = Self::bin_of(self.info.centroids[r as usize][axis], cb.min[axis], scale, bins);
-                count[b] += 1;
-                boxes[b] = boxes[b].union(self.info.bounds[r as usize]);
-            }
-            // Right-to-left sweep: area and count of bins k.. for every k.
-            let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
-            for k in (1..bins).rev() {
-                acc = acc.union(boxes[k]);
-                cnt += count[k];
-                right_area[k] = acc.surface_area();
-                right_count[k] = cnt;
-            }
-            let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
-            for k in 1..bins {
-                acc = acc.union(boxes[k - 1]);
-                cnt += count[k - 1];
-                if cnt == 0 || right_count[k] == 0 {
-                    continue;
-                }
-                let cost = self.cfg.traversal_cost
-                    + (acc.surface_area() * cnt as f32 + right_area[k] * right_count[k] as f32) / parent_area;
-                if best.as_ref().is_none_or(|s| cost < s.cost) {
-                    best = Some(Split { axis, at: k, cost });
-                }
-            }
-        }
-        best
-    }
-
-    /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
-    fn sweep_split(&self, refs: &[u32], bounds: &Aabb) -> Option<Split> {
-        let parent_area = bounds.surface_area().max(f32::MIN_POSITIVE);
-        let n = refs.len();
-        let mut sorted = refs.to_vec();
-        let mut right_area = vec![0.0f32; n];
-        let mut best: Option<Split> = None;
-        for axis in 0..3 {
-            self.sort_axis(&mut sorted, axis);
-            let c = |i: usize| self.info.centroids[sorted[i] as usize][axis];
-            if c(0) == c(n - 1) {
-                continue;
-            }
-            let mut acc = Aabb::EMPTY;
-            for k in (1..n).rev() {
-                acc = acc.union(self.info.bounds[sorted[k] as usize]);
-                right_area[k] = acc.surface_area();
-            }
-            let mut acc = Aabb::EMPTY;
-            for k in 1..n {
-                acc = acc.union(self.info.bounds[sorted[k - 1] as usize]);
-                // Only between distinct centroids, so the partition is well defined.
-                if c(k - 1) == c(k) {
-                    continue;
-                }
-                let cost = self.cfg.traversal_cost
-                    + (acc.surface_area() * k as f32 + right_area[k] * (n - k) as f32) / parent_area;
-                if best.as_ref().is_none_or(|s| cost < s.cost) {
-                    best = Some(Split { axis, at: k, cost });
-                }
-            }
-        }
-        best
-    }
-
-    fn sort_axis(&self, refs: &mut [u32], axis: usize) {
-        let key = |r: &u32| (self.info.centroids[*r as usize][axis], *r);
-        refs.sort_unstable_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(core::cmp::Ordering::Equal));
-    }
-
-    /// Reorders `refs` so the left side comes first; returns its size.
-    fn partition(&self, refs: &mut [u32], cb: &Aabb, s: &Split) -> usize {
-        match self.cfg.builder {
+        let (mid, children) = match self.cfg.builder {
+            _ if split.median => (split.at, None),
             SahBuilder::Sweep => {
-                self.sort_axis(refs, s.axis);
-                s.at
+                sort_axis(prims, split.axis);
+                (split.at, None)
             }
             SahBuilder::Binned(bins) => {
-                let bins = bins.clamp(2, 256) as usize;
-                let scale = bins as f32 / cb.extent()[s.axis];
-                let goes_left = |r: u32| {
-                    let c: Vec3 = self.info.centroids[r as usize];
-                    Self::bin_of(c[s.axis], cb.min[s.axis], scale, bins) < s.at
-                };
-                partition_in_place(refs, goes_left)
+                let bins = bins_for(bins, n);
+                let (lo, scale) = bin_params(&centers, bins);
+                let a = split.axis;
+                let (mid, lc, rc) = partition_centers(prims, |c| bin_index(c[a], lo[a], scale[a], bins) < split.at);
+                (mid, split.children.map(|[lb, rb]| [(lb, lc), (rb, rc)]))
             }
-        }
+        };
+        let (mid, children) = if mid == 0 || mid == n { (n / 2, None) } else { (mid, children) };
+        let (left, right) = prims.split_at_mut(mid);
+        let [(lb, lc), (rb, rc)] = children.unwrap_or_else(|| [bounds_of(left), bounds_of(right)]);
+        self.node(left, first, depth + 1, lb, lc);
+        let right_idx = self.nodes.len();
+        self.node(right, first + mid, depth + 1, rb, rc);
+        let node = &mut self.nodes[idx];
+        node.offset = right_idx as u32;
+        node.count = 0;
     }
 }
 
-/// Moves the elements satisfying `pred` to the front; returns how many.
-fn partition_in_place(v: &mut [u32], pred: impl Fn(u32) -> bool) -> usize {
-    let mut i = 0;
-    for j in 0..v.len() {
-        if pred(v[j]) {
-            v.swap(i, j);
-            i += 1;
+fn bounds_of(prims: &[PrimRef]) -> (Box3, Box3) {
+    let (mut b, mut c) = (Box3::EMPTY, Box3::EMPTY);
+    for p in prims {
+        b.grow(p.min, p.max);
+        let x = p.center2();
+        c.grow(x, x);
+    }
+    (b, c)
+}
+
+/// Per-axis origin and scale of the bins over a centroid box (scale 0 on a flat
+/// axis, which puts everything in bin 0 there).
+#[inline]
+fn bin_params(centers: &Box3, bins: usize) -> (Vec3A, Vec3A) {
+    let ext = centers.max - centers.min;
+    let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(bins as f32) / ext, Vec3A::ZERO);
+    (centers.min, scale)
+}
+
+#[inline(always)]
+fn bin_index(c: f32, lo: f32, scale: f32, bins: usize) -> usize {
+    (((c - lo) * scale) as usize).min(bins - 1)
+}
+
+/// Wald 2007: centroids in `bins` equal bins per axis, all three axes in one pass;
+/// the best of the bins − 1 boundaries by SAH. `None` when the centroids coincide.
+fn binned_split(
+    prims: &[PrimRef],
+    bounds: &Box3,
+    centers: &Box3,
+    bins: usize,
+    cfg: &BvhConfig,
+    bin: &mut Bins,
+) -> Option<Split> {
+    let (lo, scale) = bin_params(centers, bins);
+    if scale == Vec3A::ZERO {
+        return None;
+    }
+    for axis in bin.iter_mut() {
+        axis[..bins].fill(EMPTY_BIN);
+    }
+    let top = Vec3A::splat((bins - 1) as f32);
+    for p in prims {
+        let k = ((p.center2() - lo) * scale).min(top);
+        for (axis, bins_a) in bin.iter_mut().enumerate() {
+            let b = &mut bins_a[k[axis] as usize];
+            b.bounds.grow(p.min, p.max);
+            b.count += 1;
         }
     }
-    i
+    let parent = bounds.half_area().max(f32::MIN_POSITIVE);
+    let mut best: Option<Split> = None;
+    for (axis, bins_a) in bin.iter().enumerate() {
+        if scale[axis] == 0.0 {
+            continue;
+        }
+        let bins_a = &bins_a[..bins];
+        // Right-to-left: area and count of bins k.. for every k.
+        let mut right_area = [0.0f32; MAX_BINS];
+        let mut right_count = [0u32; MAX_BINS];
+        let mut acc = Box3::EMPTY;
+        let mut cnt = 0;
+        for k in (1..bins).rev() {
+            acc = acc.union(bins_a[k].bounds);
+            cnt += bins_a[k].count;
+            right_area[k] = acc.half_area();
+            right_count[k] = cnt;
+        }
+        let mut acc = Box3::EMPTY;
+        let mut cnt = 0;
+        for k in 1..bins {
+            acc = acc.union(bins_a[k - 1].bounds);
+            cnt += bins_a[k - 1].count;
+            if cnt == 0 || right_count[k] == 0 {
+                continue;
+            }
+            let cost =
+                cfg.traversal_cost + (acc.half_area() * cnt as f32 + right_area[k] * right_count[k] as f32) / parent;
+            if best.as_ref().is_none_or(|s| cost < s.cost) {
+                best = Some(Split { axis, at: k, cost, children: None, median: false });
+            }
+        }
+    }
+    // The children's boxes from the winning axis's bins.
+    if let Some(s) = &mut best {
+        let side = |r: core::ops::Range<usize>| bin[s.axis][r].iter().fold(Box3::EMPTY, |b, x| b.union(x.bounds));
+        s.children = Some([side(0..s.at), side(s.at..bins)]);
+    }
+    best
+}
+
+/// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
+fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig) -> Option<Split> {
+    let parent = bounds.half_area().max(f32::MIN_POSITIVE);
+    let n = prims.len();
+    let mut right_area = alloc::vec![0.0f32; n];
+    let mut best: Option<Split> = None;
+    for axis in 0..3 {
+        sort_axis(prims, axis);
+        let c = |i: usize| prims[i].center2()[axis];
+        if c(0) == c(n - 1) {
+            continue;
+        }
+        let mut acc = Box3::EMPTY;
+        for k in (1..n).rev() {
+            acc.grow(prims[k].min, prims[k].max);
+            right_area[k] = acc.half_area();
+        }
+        let mut acc = Box3::EMPTY;
+        for k in 1..n {
+            acc.grow(prims[k - 1].min, prims[k - 1].max);
+            // Only between distinct centroids, so the partition is well defined.
+            if c(k - 1) == c(k) {
+                continue;
+            }
+            let cost = cfg.traversal_cost + (acc.half_area() * k as f32 + right_area[k] * (n - k) as f32) / parent;
+            if best.as_ref().is_none_or(|s| cost < s.cost) {
+                best = Some(Split { axis, at: k, cost, children: None, median: false });
+            }
+        }
+    }
+    best
+}
+
+/// All centroids equal: halve by count, in any order (the children's boxes are then
+/// computed).
+fn median_split(prims: &[PrimRef]) -> Split {
+    Split { axis: 0, at: prims.len() / 2, cost: 0.0, children: None, median: true }
+}
+
+fn sort_axis(prims: &mut [PrimRef], axis: usize) {
+    prims.sort_unstable_by(|a, b| {
+        (a.center2()[axis], a.id).partial_cmp(&(b.center2()[axis], b.id)).unwrap_or(core::cmp::Ordering::Equal)
+    });
+}
+
+/// Moves the elements whose doubled centroid satisfies `pred` to the front; returns
+/// how many, and the centroid boxes of both sides (gathered on the way, so the
+/// children need no pass of their own).
+fn partition_centers(v: &mut [PrimRef], pred: impl Fn(Vec3A) -> bool) -> (usize, Box3, Box3) {
+    let (mut lc, mut rc) = (Box3::EMPTY, Box3::EMPTY);
+    let (mut i, mut j) = (0, v.len());
+    loop {
+        while i < j {
+            let c = v[i].center2();
+            if !pred(c) {
+                break;
+            }
+            lc.grow(c, c);
+            i += 1;
+        }
+        while i < j {
+            let c = v[j - 1].center2();
+            if pred(c) {
+                break;
+            }
+            rc.grow(c, c);
+            j -= 1;
+        }
+        if i >= j {
+            return (i, lc, rc);
+        }
+        v.swap(i, j - 1);
+    }
 }

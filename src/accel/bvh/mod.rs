@@ -6,6 +6,8 @@
 mod build;
 mod traverse;
 
+pub(crate) use build::build_binary;
+
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};

@@ -1,0 +1,88 @@
+//! The 4-wide triangle BVH: the binary SAH tree collapsed into nodes of four
+//! children whose boxes are stored as SIMD lanes (structure of arrays) and tested
+//! together, with the triangles gathered in leaf order (no index chasing in the
+//! inner loop). The layout of Embree's BVH4 (Wald et al., "Embree: A Kernel
+//! Framework for Efficient CPU Ray Tracing", 2014) and of Dammertz et al.,
+//! "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing" (2008).
+//!
+//! Only for triangle meshes ([`Primitives::triangles`]); the generic [`Bvh`]
+//! serves every other primitive set.
+//!
+//! [`Bvh`]: super::Bvh
+
+mod collapse;
+mod traverse;
+
+use super::bvh::{BvhConfig, build_binary};
+use super::prim_info::PrimInfo;
+use super::stats::timed;
+use super::{Accel, AccelStats, Primitives};
+use crate::{Hit, Ray};
+use alloc::vec::Vec;
+
+/// A node: the boxes of four children as lanes, and where each child is.
+///
+/// `bounds` rows: lo_x, hi_x, lo_y, hi_y, lo_z, hi_z. A child is an inner node
+/// (`count == 0`, `child` = node index), a leaf (`count` triangles from
+/// `child`), or unused (`count == EMPTY`, an empty box that no ray enters).
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub(crate) struct Node4 {
+    pub bounds: [[f32; 4]; 6],
+    pub child: [u32; 4],
+    pub count: [u32; 4],
+}
+
+/// `count` of an unused child slot.
+pub(crate) const EMPTY: u32 = u32::MAX;
+
+/// A triangle as a leaf stores it: its vertices and its number in the mesh.
+#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+pub(crate) struct LeafTri {
+    pub v: [[f32; 3]; 3],
+    pub prim: u32,
+}
+
+/// The 4-wide BVH over a triangle mesh.
+#[derive(Clone, Debug)]
+pub struct WideBvh {
+    pub(crate) nodes: Vec<Node4>,
+    pub(crate) tris: Vec<LeafTri>,
+    /// The root when the tree is a single leaf (`nodes` empty): (first, count).
+    pub(crate) root_leaf: Option<(u32, u32)>,
+    stats: AccelStats,
+}
+
+impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
+    type Config = BvhConfig;
+
+    /// Builds over `prims.triangles()`; a set that is not a triangle mesh gives an
+    /// empty structure (use [`Bvh`](super::Bvh) for those).
+    fn build(prims: &P, config: &BvhConfig) -> WideBvh {
+        let (mut bvh, secs) = timed(|| match prims.triangles() {
+            Some(mesh) => {
+                let info = PrimInfo::new(mesh);
+                let (binary, order) = build_binary(&info, config);
+                collapse::collapse(mesh, &binary, &order)
+            }
+            None => WideBvh { nodes: Vec::new(), tris: Vec::new(), root_leaf: None, stats: AccelStats::default() },
+        });
+        bvh.stats.build_seconds = secs;
+        bvh.stats.primitives = prims.len();
+        bvh
+    }
+
+    fn intersect(&self, prims: &P, ray: &Ray) -> Option<Hit> {
+        let mesh = prims.triangles()?;
+        traverse::intersect(self, ray).map(|h| mesh.hit(h.prim, (h.t, h.u, h.v), ray.dir))
+    }
+
+    fn occluded(&self, prims: &P, ray: &Ray) -> bool {
+        prims.triangles().is_some() && traverse::occluded(self, ray)
+    }
+
+    fn stats(&self) -> AccelStats {
+        self.stats
+    }
+}
