@@ -111,6 +111,94 @@ pub fn mul_add(a: f32, b: f32, c: f32) -> f32 {
     }
 }
 
+/// `f64` cube root.
+#[inline(always)]
+pub fn cbrt_f64(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.cbrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::cbrt(x)
+    }
+}
+
+/// `f32` cube root.
+#[inline(always)]
+pub fn cbrt(x: f32) -> f32 {
+    #[cfg(feature = "std")]
+    {
+        x.cbrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::cbrtf(x)
+    }
+}
+
+/// `f64` arc cosine, radians in [0, π].
+#[inline(always)]
+pub fn acos_f64(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.acos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::acos(x)
+    }
+}
+
+/// `f64` cosine (radians).
+#[inline(always)]
+pub fn cos_f64(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.cos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::cos(x)
+    }
+}
+
+/// `f64` two-argument arc tangent: the angle of (x, y) in (−π, π].
+#[inline(always)]
+pub fn atan2_f64(y: f64, x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        y.atan2(x)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::atan2(y, x)
+    }
+}
+
+/// Fused multiply-add `a·b + c` in `f64`: the hardware instruction with the `fma`
+/// target feature (or on aarch64), else `libm::fma` (correctly rounded, slower).
+#[inline(always)]
+pub fn mul_add_f64(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+        // SAFETY: the `fma` target feature is enabled at compile time.
+        unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c))) }
+    }
+    #[cfg(all(target_arch = "aarch64", feature = "std"))]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(any(
+        all(target_arch = "x86_64", target_feature = "fma"),
+        all(target_arch = "aarch64", feature = "std")
+    )))]
+    {
+        libm::fma(a, b, c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

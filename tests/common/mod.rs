@@ -45,3 +45,5 @@ impl Rng {
         Vec3::new((s * phi.cos()) as f32, (s * phi.sin()) as f32, z as f32)
     }
 }
+
+pub mod dd;

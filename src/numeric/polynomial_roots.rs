@@ -1,0 +1,492 @@
+//! Real roots of polynomials of degree ≤ 4, each *bracketed*: the guaranteed
+//! solver of the kernel (the torus uses it).
+//!
+//! The method is Yuksel's, "High-Performance Polynomial Root Finding for Graphics"
+//! (HPG 2022): the roots of the derivative (found the same way, recursively, down
+//! to a quadratic solved in closed form) cut the search interval into pieces on
+//! which the polynomial is monotone; a piece whose ends differ in sign holds
+//! exactly one root, found by Newton's method safeguarded by bisection, and
+//! returned only once a bracket of width ≤ 2u·|x| (one or two ulps) holds it, as
+//! the end where the computed |p| is smaller. Departures
+//! from the paper, for robustness:
+//!
+//! - bisection is in *ulps* ([`Real::ulp_midpoint`]), so even a bracket
+//!   [10⁻³⁰, 10³⁰] closes in at most 64 (`f64`) or 32 (`f32`) halvings;
+//! - values are computed by Horner's rule, and where that overflows, as
+//!   xⁿ·r(1/x) with r the reversed polynomial (Newton steps likewise), so the
+//!   whole `f64` range is usable (Orellana & De Michele's test set has roots of
+//!   10¹⁵⁴);
+//! - an extremum whose value is within Horner's rounding bound of zero, with no
+//!   sign change around it, is reported as a double root: within rounding the
+//!   polynomial touches zero there (a tangent ray; a double root of the test set).
+//!
+//! # The guarantee
+//!
+//! For cubics and quartics, each returned root x̂ is an end of a final bracket
+//! [a, b] with b − a ≤ 2u·max(|a|, |b|) (or a, b adjacent floats) over which the
+//! *computed* value of the polynomial changes sign (or x̂ is where it is exactly
+//! 0), so |x̂ − x_s| ≤ 2u·|x̂| for a computed sign change x_s (u the unit
+//! roundoff). Where
+//! |p̂(x)| exceeds Horner's bound e(x) = γ(2n)·Σ|cᵢ||x|ⁱ (Higham, *Accuracy and
+//! Stability of Numerical Algorithms*, eq. 5.3) the computed sign is the exact
+//! one; so for a simple root x* of the given coefficients,
+//!
+//! |x̂ − x*| / |x*| ≤ 2u + γ(2n)·κ(x*),  κ(x) = Σ|cᵢ||x|ⁱ / (|x|·|p′(x)|)
+//!
+//! to first order: two ulps plus the root's relative condition number times the
+//! evaluation's rounding — the best any method evaluating p in this precision can
+//! promise. A root is missed only when it and a neighbour are so close that the
+//! computed critical point between them falls outside them (near-double roots,
+//! i.e. within that same conditioning band). Degree ≤ 2 uses closed forms
+//! (q-form quadratic, see [`solve_quadratic`](super::solve_quadratic)).
+//!
+//! `tests/quartic.rs` holds both solvers to this on the 24 hard cases of Orellana
+//! & De Michele (ACM TOMS 2020, Table 1) and prints the errors reached.
+
+use super::real::Real;
+
+/// At most four real roots, in ascending order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Roots<T> {
+    len: usize,
+    values: [T; 4],
+}
+
+impl<T: Real> Default for Roots<T> {
+    fn default() -> Self {
+        Roots::new()
+    }
+}
+
+impl<T: Real> Roots<T> {
+    /// No roots.
+    pub fn new() -> Roots<T> {
+        Roots { len: 0, values: [T::ZERO; 4] }
+    }
+
+    /// The roots, ascending.
+    pub fn as_slice(&self) -> &[T] {
+        &self.values[..self.len]
+    }
+
+    /// How many.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The smallest root in the open interval (lo, hi).
+    #[inline]
+    pub fn first_in(&self, lo: T, hi: T) -> Option<T> {
+        self.as_slice().iter().copied().find(|&x| x > lo && x < hi)
+    }
+
+    /// Appends `x` (dropped when four are held); keeps the order if `x` is not
+    /// below the last one, see [`Roots::sort`].
+    #[inline]
+    pub fn push(&mut self, x: T) {
+        if self.len < 4 {
+            self.values[self.len] = x;
+            self.len += 1;
+        }
+    }
+
+    /// Sorts ascending (insertion sort: at most four).
+    #[inline]
+    pub fn sort(&mut self) {
+        for i in 1..self.len {
+            let mut j = i;
+            while j > 0 && self.values[j - 1] > self.values[j] {
+                self.values.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+}
+
+/// Σ cᵢ xⁱ by Horner's rule (`coeffs[i]` multiplies xⁱ).
+#[inline]
+pub fn eval_polynomial<T: Real>(coeffs: &[T], x: T) -> T {
+    coeffs.iter().rev().fold(T::ZERO, |acc, &c| acc * x + c)
+}
+
+/// Horner's a priori error bound for [`eval_polynomial`]: γ(2n)·Σ|cᵢ||x|ⁱ
+/// (Higham 2002, eq. 5.3), n the degree.
+#[inline]
+pub fn eval_error_bound<T: Real>(coeffs: &[T], x: T) -> T {
+    let n = coeffs.len().saturating_sub(1) as u32;
+    let ax = x.abs();
+    T::gamma(2 * n) * coeffs.iter().rev().fold(T::ZERO, |acc, &c| acc * ax + c.abs())
+}
+
+/// Real roots of Σ cᵢ xⁱ (`coeffs[i]` multiplies xⁱ, degree ≤ 4) in the closed
+/// interval [lo, hi], ascending, within the bound of the module documentation.
+///
+/// Leading zero coefficients lower the degree. No roots are returned for
+/// non-finite coefficients or bounds, more than five coefficients, an empty
+/// interval or the zero polynomial.
+///
+/// ```
+/// use lancer::numeric::polynomial_roots_in;
+/// // (x − 1)(x − 2)(x − 3)(x − 4) = x⁴ − 10x³ + 35x² − 50x + 24
+/// let c = [24.0f32, -50.0, 35.0, -10.0, 1.0];
+/// let r = polynomial_roots_in(&c, 0.0, 10.0);
+/// assert_eq!(r.len(), 4);
+/// // Each root within 2u plus γ(8)·κ, κ ≤ 20 here (the doc's bound): ≤ 1e-5.
+/// for (x, want) in r.as_slice().iter().zip([1.0, 2.0, 3.0, 4.0]) {
+///     assert!((x - want).abs() <= 1e-5 * want);
+/// }
+/// assert_eq!(polynomial_roots_in(&c, 1.5, 3.5).len(), 2);
+/// ```
+pub fn polynomial_roots_in<T: Real>(coeffs: &[T], lo: T, hi: T) -> Roots<T> {
+    let mut out = Roots::new();
+    if !(lo <= hi) || !lo.is_finite() || !hi.is_finite() {
+        return out;
+    }
+    if let Some(p) = Poly::new(coeffs) {
+        roots_rec(&p, lo, hi, &mut out);
+    }
+    out
+}
+
+/// All real roots of Σ cᵢ xⁱ (degree ≤ 4): [`polynomial_roots_in`] over
+/// [−B, B] with B Fujiwara's bound on the roots' magnitude,
+/// 2·max(|c_{n−1}/c_n|, |c_{n−2}/c_n|^½, …, |c₀/(2c_n)|^{1/n}).
+///
+/// ```
+/// use lancer::numeric::polynomial_roots;
+/// // Roots 10⁹, 10⁶, 10³, 1: Orellana & De Michele's first hard case.
+/// let r = polynomial_roots(&[1e18f64, -1001001001e9, 1001002001001000.0, -1001001001.0, 1.0]);
+/// let want = [1.0, 1e3, 1e6, 1e9];
+/// for (x, w) in r.as_slice().iter().zip(want) {
+///     assert!((x - w).abs() <= 4e-16 * w);
+/// }
+/// ```
+pub fn polynomial_roots<T: Real>(coeffs: &[T]) -> Roots<T> {
+    let Some(p) = Poly::new(coeffs) else { return Roots::new() };
+    let b = p.root_bound();
+    let mut out = Roots::new();
+    roots_rec(&p, -b, b, &mut out);
+    out
+}
+
+/// A polynomial of degree `n` with `c[n] != 0`, all coefficients finite.
+#[derive(Clone, Copy, Debug)]
+struct Poly<T> {
+    c: [T; 5],
+    n: usize,
+}
+
+/// Hard cap on the refinement loop; never reached in the tests (ulp bisection
+/// alone needs ≤ 64 halvings, and it is forced whenever Newton is slow; the
+/// Newton steps in between shrink at least fourfold each).
+const MAX_ITERATIONS: usize = 200;
+
+impl<T: Real> Poly<T> {
+    fn new(coeffs: &[T]) -> Option<Poly<T>> {
+        if coeffs.len() > 5 || coeffs.iter().any(|c| !c.is_finite()) {
+            return None;
+        }
+        let mut c = [T::ZERO; 5];
+        c[..coeffs.len()].copy_from_slice(coeffs);
+        let n = coeffs.iter().rposition(|&x| x != T::ZERO)?;
+        Some(Poly { c, n })
+    }
+
+    fn derivative(&self) -> Poly<T> {
+        let mut d = [T::ZERO; 5];
+        for i in 1..=self.n {
+            d[i - 1] = self.c[i] * T::from_f64(i as f64);
+        }
+        Poly { c: d, n: self.n - 1 }
+    }
+
+    fn coeffs(&self) -> &[T] {
+        &self.c[..=self.n]
+    }
+
+    /// Fujiwara's bound (1916), clamped to the finite range.
+    fn root_bound(&self) -> T {
+        let n = self.n;
+        let lead = self.c[n].abs();
+        let mut b = T::ZERO;
+        for k in 1..=n {
+            let mut ratio = self.c[n - k].abs() / lead;
+            if k == n {
+                ratio *= T::from_f64(0.5);
+            }
+            let root = match k {
+                1 => ratio,
+                2 => ratio.sqrt(),
+                3 => ratio.cbrt(),
+                _ => ratio.sqrt().sqrt(),
+            };
+            b = b.max(root);
+        }
+        let b = b * T::from_f64(2.0);
+        if b.is_finite() { b.max(T::MIN_POSITIVE) } else { T::MAX }
+    }
+
+    /// (v, e): v has the sign of p(x) and e bounds the rounding error of v, both
+    /// on the same scale: p̂(x) and Horner's bound where Horner's rule stays
+    /// finite, else r̂(1/x)·sign(x)ⁿ and its bound, with r the reversed polynomial
+    /// (p(x) = xⁿ·r(1/x)).
+    #[inline]
+    fn value_and_bound(&self, x: T) -> (T, T) {
+        let v = eval_polynomial(self.coeffs(), x);
+        if v.is_finite() {
+            return (v, eval_error_bound(self.coeffs(), x));
+        }
+        let y = T::ONE / x;
+        let (mut r, mut e) = (T::ZERO, T::ZERO);
+        for i in 0..=self.n {
+            r = r * y + self.c[i];
+            e = e * y.abs() + self.c[i].abs();
+        }
+        let sign = if x < T::ZERO && self.n % 2 == 1 { -T::ONE } else { T::ONE };
+        (r * sign, e * T::gamma(2 * self.n as u32 + 1))
+    }
+
+    /// (v, s): v with the sign of p(x) (as in `value_and_bound`) and the Newton
+    /// step s = p(x)/p′(x).
+    #[inline]
+    fn value_and_step(&self, x: T) -> (T, T) {
+        let (mut p, mut d) = (T::ZERO, T::ZERO);
+        for i in (0..=self.n).rev() {
+            d = d * x + p;
+            p = p * x + self.c[i];
+        }
+        if p.is_finite() && d.is_finite() {
+            return (p, p / d);
+        }
+        // p(x) = xⁿ·r(y), y = 1/x: p′(x) = x^(n−1)·(n·r(y) − y·r′(y)).
+        let y = T::ONE / x;
+        let (mut r, mut dr) = (T::ZERO, T::ZERO);
+        for i in 0..=self.n {
+            dr = dr * y + r;
+            r = r * y + self.c[i];
+        }
+        let sign = if x < T::ZERO && self.n % 2 == 1 { -T::ONE } else { T::ONE };
+        let step = x * r / (T::from_f64(self.n as f64) * r - y * dr);
+        (r * sign, step)
+    }
+}
+
+/// The roots of `p` in [lo, hi] appended to `out`, ascending.
+fn roots_rec<T: Real>(p: &Poly<T>, lo: T, hi: T, out: &mut Roots<T>) {
+    match p.n {
+        0 => {}
+        1 => {
+            let x = -p.c[0] / p.c[1];
+            if x >= lo && x <= hi {
+                out.push(x);
+            }
+        }
+        2 => quadratic(p.c[2], p.c[1], p.c[0], lo, hi, out),
+        _ => {
+            let mut crit = Roots::new();
+            roots_rec(&p.derivative(), lo, hi, &mut crit);
+            // The ends of the monotone pieces: lo, the critical points, hi.
+            let mut xs = [T::ZERO; 6];
+            let mut k = 0;
+            xs[k] = lo;
+            k += 1;
+            for &c in crit.as_slice() {
+                xs[k] = c;
+                k += 1;
+            }
+            xs[k] = hi;
+            k += 1;
+            let mut vs = [(T::ZERO, T::ZERO); 6];
+            for i in 0..k {
+                vs[i] = p.value_and_bound(xs[i]);
+            }
+            let mut last_end_root: Option<T> = None;
+            for i in 0..k {
+                let (x0, (y0, e0)) = (xs[i], vs[i]);
+                // An extremum at zero, or within rounding of it, with no sign
+                // change around it: a double root (p touches zero there).
+                let touches = i > 0 && i + 1 < k && {
+                    let (yl, yr) = (vs[i - 1].0, vs[i + 1].0);
+                    y0.abs() <= e0 && same_sign(yl, yr) && (y0 == T::ZERO || same_sign(yl, y0))
+                };
+                if y0 == T::ZERO {
+                    if last_end_root != Some(x0) {
+                        out.push(x0);
+                        if touches {
+                            out.push(x0);
+                        }
+                        last_end_root = Some(x0);
+                    }
+                    continue;
+                }
+                if touches {
+                    out.push(x0);
+                    out.push(x0);
+                }
+                if i + 1 < k {
+                    let y1 = vs[i + 1].0;
+                    if y1 != T::ZERO && !same_sign(y0, y1) {
+                        out.push(refine(p, x0, xs[i + 1], y0, y1));
+                    }
+                }
+            }
+            out.sort();
+        }
+    }
+}
+
+#[inline(always)]
+fn same_sign<T: Real>(a: T, b: T) -> bool {
+    (a < T::ZERO) == (b < T::ZERO) && a != T::ZERO && b != T::ZERO
+}
+
+/// The root in [a, b], where p(a) has the sign of `va` and p(b) the other:
+/// Newton's method inside the bracket, bisection (in ulps) whenever a step leaves
+/// it or converges only linearly, until the bracket is at most 2u·|x| wide (adjacent
+/// floats, or one float between); then the end of smaller |p̂|.
+fn refine<T: Real>(p: &Poly<T>, mut a: T, mut b: T, mut va: T, mut vb: T) -> T {
+    let two_u = T::UNIT_ROUNDOFF * T::from_f64(2.0);
+    let a_negative = va < T::ZERO;
+    let closed = |a: T, b: T| b - a <= two_u * a.abs().max(b.abs()) || a.next_up() >= b;
+    let mut x = T::ulp_midpoint(a, b);
+    let mut last_step = b - a;
+    for _ in 0..MAX_ITERATIONS {
+        let (v, step) = p.value_and_step(x);
+        if v == T::ZERO {
+            return x;
+        }
+        if (v < T::ZERO) == a_negative {
+            (a, va) = (x, v);
+        } else {
+            (b, vb) = (x, v);
+        }
+        if closed(a, b) {
+            break;
+        }
+        let xn = x - step;
+        // Newton only while it converges faster than linearly (each step under a
+        // quarter of the last): far from the root, or at a multiple root, its
+        // steps shrink by about half (x ↦ x/2 on the flanks of x⁴), slower than
+        // bisection in ulps, which takes over.
+        if xn > a && xn < b && step.abs() <= last_step.abs() * T::from_f64(0.25) {
+            last_step = step;
+            if step.abs() <= two_u * xn.abs() {
+                // Converged by Newton: close the bracket by probing one tolerance
+                // beyond xn, on the side where the root is.
+                let (vn, _) = p.value_and_step(xn);
+                if vn == T::ZERO {
+                    return xn;
+                }
+                let root_above = (vn < T::ZERO) == a_negative;
+                if root_above {
+                    (a, va) = (xn, vn);
+                } else {
+                    (b, vb) = (xn, vn);
+                }
+                if closed(a, b) {
+                    break;
+                }
+                let tol = two_u * xn.abs();
+                x = if root_above { (xn + tol).min(b) } else { (xn - tol).max(a) };
+                if x <= a || x >= b {
+                    x = T::ulp_midpoint(a, b);
+                }
+                continue;
+            }
+            x = xn;
+        } else {
+            last_step = b - a;
+            x = T::ulp_midpoint(a, b);
+            if x <= a || x >= b {
+                break;
+            }
+        }
+    }
+    if va.abs() <= vb.abs() { a } else { b }
+}
+
+/// The real roots of a·x² + b·x + c in [lo, hi] (a ≠ 0), by the q-form after an
+/// exact power-of-two scaling (no overflow for any finite coefficients). A
+/// discriminant negative by less than its rounding bound counts as zero: the
+/// double root of a tangent.
+fn quadratic<T: Real>(a: T, b: T, c: T, lo: T, hi: T, out: &mut Roots<T>) {
+    let s = a.abs().max(b.abs()).max(c.abs()).pow2_recip();
+    let (a, h, c) = (a * s, b * s * T::from_f64(0.5), c * s);
+    // Kahan's difference of products h² − a·c (≤ 1.5 ulp, Jeannerod et al. 2013).
+    let ac = a * c;
+    let err = (-a).mul_add(c, ac);
+    let mut disc = h.mul_add(h, -ac) + err;
+    if disc < T::ZERO {
+        if -disc <= T::gamma(3) * (h * h + ac.abs()) {
+            disc = T::ZERO;
+        } else {
+            return;
+        }
+    }
+    let q = -(h + disc.sqrt().copysign(h));
+    let (r0, r1) = if q == T::ZERO { (T::ZERO, T::ZERO) } else { (q / a, c / q) };
+    let (r0, r1) = if r0 <= r1 { (r0, r1) } else { (r1, r0) };
+    for r in [r0, r1] {
+        if r >= lo && r <= hi && r.is_finite() {
+            out.push(r);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_roots() {
+        // Roots 1..4: within 2u + γ(8)·κ (κ = Σ|cᵢ||x|ⁱ/(|x||p′(x)|) ≤ 20 here).
+        let r = polynomial_roots(&[24.0f64, -50.0, 35.0, -10.0, 1.0]);
+        assert_eq!(r.len(), 4);
+        for (x, w) in r.as_slice().iter().zip([1.0, 2.0, 3.0, 4.0]) {
+            assert!((x - w).abs() <= 2e-14 * w, "{x}");
+        }
+        // x³ − x = x(x − 1)(x + 1)
+        let r = polynomial_roots(&[0.0f32, -1.0, 0.0, 1.0]);
+        assert_eq!(r.as_slice(), &[-1.0, 0.0, 1.0]);
+        // x⁴ + 1: none.
+        assert!(polynomial_roots(&[1.0f64, 0.0, 0.0, 0.0, 1.0]).is_empty());
+        // (x − 1)⁴ exactly: the quadruple root, found at the exact zero.
+        let r = polynomial_roots(&[1.0f64, -4.0, 6.0, -4.0, 1.0]);
+        assert!(!r.is_empty() && r.as_slice().iter().all(|&x| x == 1.0), "{r:?}");
+        // (x − 2)²(x² + 1): a double root with no sign change.
+        let c = [4.0f64, -4.0, 5.0, -4.0, 1.0];
+        let r = polynomial_roots(&c);
+        assert_eq!(r.len(), 2, "{r:?}");
+        assert!(r.as_slice().iter().all(|&x| (x - 2.0).abs() < 1e-7), "{r:?}");
+    }
+
+    #[test]
+    fn degenerate_inputs() {
+        assert!(polynomial_roots::<f32>(&[]).is_empty());
+        assert!(polynomial_roots(&[0.0f32, 0.0]).is_empty());
+        assert!(polynomial_roots(&[1.0f32, f32::NAN, 1.0]).is_empty());
+        assert!(polynomial_roots_in(&[1.0f32, -1.0], 2.0, 1.0).is_empty());
+        assert!(polynomial_roots_in(&[1.0f32, -1.0], 0.0, f32::INFINITY).is_empty());
+        assert_eq!(polynomial_roots(&[-3.0f32, 0.0, 0.0, 0.0, 0.0, 1.0]).len(), 0, "degree 5 refused");
+        assert_eq!(polynomial_roots(&[-2.0f64, 1.0, 0.0, 0.0]).as_slice(), &[2.0]);
+    }
+
+    #[test]
+    fn wide_range_without_overflow() {
+        // Roots ±1e30, 1, 1e-30 (O&DM case 24): Horner overflows near 1e30 in
+        // f32, the reversed form does not.
+        let s = 1e30f64;
+        let c = [-s, s * s + s, 1.0 / s - s * s, -(1.0 + 1.0 / s), 1.0];
+        let r = polynomial_roots(&c);
+        let want = [-1e30, 1e-30, 1.0, 1e30];
+        assert_eq!(r.len(), 4, "{r:?}");
+        for (x, w) in r.as_slice().iter().zip(want) {
+            assert!(((x - w) / w).abs() < 1e-15, "{x} vs {w}");
+        }
+    }
+}
