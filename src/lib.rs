@@ -33,7 +33,9 @@ pub mod io;
 pub mod numeric;
 pub mod optics;
 pub mod procedural;
+pub mod reference;
 pub mod scene;
+pub mod variants;
 
 mod aabb;
 mod basis;
