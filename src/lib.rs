@@ -53,7 +53,7 @@ pub use hit::Hit;
 pub use instance::Instance;
 pub use ray::Ray;
 pub use shape::{
-    ConvexPolygon, Disk, FillRule, MeshError, Plane, Polygon, PolygonError, Shape, Sphere, Triangle, TriangleMesh,
-    WatertightRay,
+    Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, FillRule, Hyperboloid, Implicit, MeshError, Paraboloid, Plane,
+    Polygon, PolygonError, Quadric, Shape, Sheets, Sphere, Triangle, TriangleMesh, WatertightRay, normal_from_gradient,
 };
 pub use transform::Transform;

@@ -1,7 +1,9 @@
 //! The `Shape` contract (src/shape/mod.rs), checked the same way for every shape:
 //! Sphere, Plane, Disk, Triangle, ConvexPolygon, Polygon (both fill rules),
-//! TriangleMesh (an icosphere and a soup with degenerate triangles), and an
-//! `Instance` of each under a random transform.
+//! TriangleMesh (an icosphere and a soup with degenerate triangles), the
+//! quadrics (Ellipsoid, Cylinder capped and infinite, Cone, Paraboloid,
+//! Hyperboloid of one and two sheets, the general Quadric), and an `Instance` of
+//! each under a random transform.
 //!
 //! For random rays — aimed at the shape, or with NaN, ±∞, zero or subnormal
 //! components, empty or inverted intervals, huge and tiny magnitudes — the answer
@@ -13,7 +15,8 @@ use core::f64::consts::TAU;
 use glam::{DVec3, Vec3};
 use lancer::procedural::icosphere;
 use lancer::{
-    ConvexPolygon, Disk, FillRule, Instance, Plane, Polygon, Ray, Shape, Sphere, Transform, Triangle, TriangleMesh,
+    Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, FillRule, Hyperboloid, Instance, Paraboloid, Plane, Polygon,
+    Quadric, Ray, Shape, Sheets, Sphere, Transform, Triangle, TriangleMesh,
 };
 use proptest::prelude::*;
 
@@ -86,7 +89,7 @@ fn unit() -> impl Strategy<Value = DVec3> {
 
 fn shape_params() -> impl Strategy<Value = ShapeParams> {
     (
-        0u8..9,
+        0u8..KINDS,
         prop_oneof![4 => -3.0f64..3.0, 1 => -20.0f64..20.0],
         unit(),
         -1.0f64..3.0,
@@ -108,6 +111,9 @@ fn shape_params() -> impl Strategy<Value = ShapeParams> {
             jitter,
         })
 }
+
+/// How many kinds `build` makes.
+const KINDS: u8 = 18;
 
 fn build(p: &ShapeParams) -> Subject {
     let size = 10f64.powf(p.scale_exp);
@@ -146,6 +152,64 @@ fn build(p: &ShapeParams) -> Subject {
             }
         }
         7 => ("TriangleMesh (icosphere)", Box::new(icosphere(c, size32.max(f32::MIN_POSITIVE), 1))),
+        // The quadrics sit at their object origin (the instanced subjects move
+        // them); the general quadric carries the offset in its coefficients.
+        9..KINDS => {
+            let s = size32.max(f32::MIN_POSITIVE);
+            let j = |i: usize| 0.5 + p.jitter[i] as f32; // shape ratios in [0.5, 1.5)
+            let quadric = || {
+                let (cc, r) = (center, size);
+                let coeffs =
+                    [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, -2.0 * cc.x, -2.0 * cc.y, -2.0 * cc.z, cc.length_squared() - r * r];
+                Quadric::new(coeffs, None)
+            };
+            let (name, shape): (&str, Option<Box<dyn Shape>>) = match p.kind {
+                9 => ("Ellipsoid", Ellipsoid::new(Vec3::new(j(0), j(1), j(2)) * s).map(|x| Box::new(x) as _)),
+                10 => ("Cylinder (capped)", Cylinder::new(s, -s * j(0), s * j(1), true).map(|x| Box::new(x) as _)),
+                11 => ("Cylinder (infinite)", Cylinder::infinite(s).map(|x| Box::new(x) as _)),
+                12 => (
+                    "Cone (capped)",
+                    Cone::new(10.0 + 60.0 * p.jitter[0] as f32, 0.0, s, true).map(|x| Box::new(x) as _),
+                ),
+                13 => (
+                    "Cone (double, infinite)",
+                    Cone::with_slope(j(0), f32::NEG_INFINITY, f32::INFINITY, false).map(|x| Box::new(x) as _),
+                ),
+                14 => ("Paraboloid", Paraboloid::new(s * j(0), s * j(1), p.jitter[2] < 0.5).map(|x| Box::new(x) as _)),
+                15 => (
+                    "Hyperboloid (one sheet)",
+                    Hyperboloid::new(Sheets::One, s * j(0), s * j(1), -s, s, true).map(|x| Box::new(x) as _),
+                ),
+                16 => (
+                    "Hyperboloid (two sheets)",
+                    Hyperboloid::new(Sheets::Two, s * j(0), s * j(1), -3.0 * s, 3.0 * s, false)
+                        .map(|x| Box::new(x) as _),
+                ),
+                _ => {
+                    // Centred at c: the only quadric subject not at the origin.
+                    let q = quadric();
+                    return Subject {
+                        name: if q.is_some() { "Quadric (sphere)" } else { "Sphere (quadric refused)" }.to_string(),
+                        shape: q
+                            .map(|x| Box::new(x) as Box<dyn Shape>)
+                            .unwrap_or_else(|| Box::new(Sphere::new(c, 1.0).unwrap())),
+                        center,
+                        size,
+                        kappa: 1.0,
+                        params: format!("{p:?}"),
+                    };
+                }
+            };
+            let shape = shape.unwrap_or_else(|| Box::new(Sphere::new(Vec3::ZERO, 1.0).unwrap()));
+            return Subject {
+                name: name.to_string(),
+                shape,
+                center: DVec3::ZERO,
+                size,
+                kappa: 1.0,
+                params: format!("{p:?}"),
+            };
+        }
         _ => {
             // A soup: three random triangles, one collinear (vertex 8 = 0 + 2·(1 − 0)),
             // one with a repeated vertex.

@@ -5,19 +5,35 @@
 //! ray's query, which may stop early), and the shading normal at a hit. The tests
 //! hold every implementation to the same invariants (`tests/shape_invariants.rs`).
 
+pub(crate) mod axial;
+mod bounding_sphere;
+mod cone;
 mod convex_polygon;
+mod cylinder;
 mod disk;
+mod ellipsoid;
+mod hyperboloid;
+mod implicit;
 mod mesh;
+mod paraboloid;
 mod plane;
 mod polygon;
+mod quadric;
 mod sphere;
 mod triangle;
 
+pub use cone::Cone;
 pub use convex_polygon::{ConvexPolygon, PolygonError};
+pub use cylinder::Cylinder;
 pub use disk::Disk;
+pub use ellipsoid::Ellipsoid;
+pub use hyperboloid::{Hyperboloid, Sheets};
+pub use implicit::{Implicit, normal_from_gradient};
 pub use mesh::{MeshError, TriangleMesh};
+pub use paraboloid::Paraboloid;
 pub use plane::Plane;
 pub use polygon::{FillRule, Polygon};
+pub use quadric::Quadric;
 pub use sphere::Sphere;
 pub use triangle::{Triangle, WatertightRay};
 

@@ -1,0 +1,90 @@
+//! Hyperboloids of revolution about the y axis: one sheet and two sheets.
+
+use super::axial::{Axial, axial_shape};
+use crate::Ray;
+use glam::Vec3;
+
+/// One sheet or two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sheets {
+    /// (x² + z²)/a² − y²/c² = 1: connected, a waist of radius a at y = 0.
+    One,
+    /// y²/c² − (x² + z²)/a² = 1: two bowls with vertices at y = ±c.
+    Two,
+}
+
+/// A hyperboloid of revolution centred at the object's origin, axis y, for
+/// y_min ≤ y ≤ y_max (infinite ends allowed), with flat caps at finite ends if
+/// `caps`.
+///
+/// - Primitive ids: 0 the surface; with caps, 1 the cap at y_min and 2 at y_max.
+/// - Implicit function: F(p) = s²·(x² + z² − (a²/c²)·y² ∓ a²), minus for one
+///   sheet and plus for two, s a power of two near 1/max(a, c): negative on the
+///   side of the axis (inside the waist; inside each bowl), normals outward.
+/// - Surface parameters: u = φ/2π, φ = atan2(z, x); on the surface
+///   v = (y − y_min)/(y_max − y_min) for a finite range, else v = y; on a cap
+///   v = ρ/ρ_cap.
+/// - Error bound: the axial quadrics' (`src/shape/axial.rs`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hyperboloid {
+    a: f32,
+    c: f32,
+    sheets: Sheets,
+    kernel: Axial,
+}
+
+impl Hyperboloid {
+    /// The hyperboloid with radial semi-axis `a` and axial semi-axis `c` (both
+    /// positive, finite) over [y_min, y_max].
+    ///
+    /// ```
+    /// use lancer::{Hyperboloid, Ray, Shape, Sheets, glam::Vec3};
+    /// let tower = Hyperboloid::new(Sheets::One, 1.0, 1.0, -2.0, 2.0, false).unwrap();
+    /// let waist = tower.intersect(&Ray::new(Vec3::new(3.0, 0.0, 0.0), -Vec3::X)).unwrap();
+    /// assert_eq!(waist.t, 2.0);
+    /// let bowls = Hyperboloid::new(Sheets::Two, 1.0, 1.0, -3.0, 3.0, false).unwrap();
+    /// let vertex = bowls.intersect(&Ray::new(Vec3::ZERO, Vec3::Y)).unwrap();
+    /// assert_eq!((vertex.t, vertex.normal), (1.0, -Vec3::Y));
+    /// ```
+    pub fn new(sheets: Sheets, a: f32, c: f32, y_min: f32, y_max: f32, caps: bool) -> Option<Hyperboloid> {
+        if !(a.is_finite() && a > 0.0 && c.is_finite() && c > 0.0) {
+            return None;
+        }
+        let (a64, c64) = (a as f64, c as f64);
+        let alpha = (a64 / c64) * (a64 / c64);
+        let gamma = match sheets {
+            Sheets::One => a64 * a64,
+            Sheets::Two => -a64 * a64,
+        };
+        let kernel = Axial::new(alpha, 0.0, gamma, y_min as f64, y_max as f64, caps, a64.max(c64))?;
+        Some(Hyperboloid { a, c, sheets, kernel })
+    }
+
+    /// One sheet or two.
+    pub fn sheets(&self) -> Sheets {
+        self.sheets
+    }
+
+    /// The semi-axes (a, c).
+    pub fn semi_axes(&self) -> (f32, f32) {
+        (self.a, self.c)
+    }
+
+    /// The quick conservative reject (for finite ranges).
+    pub fn may_hit(&self, ray: &Ray) -> bool {
+        self.kernel.may_hit(ray)
+    }
+
+    /// The analytic normal at a point of the surface, from its height and angle
+    /// only: ρ = a·√(±1 + y²/c²), n ∝ (ρ cos φ, −(a²/c²)·y, ρ sin φ).
+    pub fn analytic_normal(&self, p: Vec3) -> Vec3 {
+        let phi = crate::float::atan2(p.z, p.x);
+        let k = self.a / self.c;
+        let one = if self.sheets == Sheets::One { 1.0 } else { -1.0 };
+        let rho = self.a * crate::float::sqrt((one + (p.y / self.c) * (p.y / self.c)).max(0.0));
+        let n = Vec3::new(rho * crate::float::cos(phi), -k * k * p.y, rho * crate::float::sin(phi));
+        super::normal_from_gradient(n).unwrap_or(Vec3::Y)
+    }
+}
+
+axial_shape!(Hyperboloid);

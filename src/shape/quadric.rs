@@ -1,0 +1,307 @@
+//! The general quadric F(p) = pᵀAp + bᵀp + c, A symmetric: ten coefficients.
+
+use super::Shape;
+use super::bounding_sphere::BoundingSphere;
+use super::implicit::{Implicit, normal_from_gradient};
+use crate::numeric::{Real, gamma, solve_quadratic_half_b};
+use crate::{Aabb, Hit, Ray};
+use glam::{DMat3, DVec3, Mat3, Vec3};
+
+/// The general quadric surface
+///
+/// A·x² + B·y² + C·z² + D·xy + E·xz + F·yz + G·x + H·y + I·z + J = 0,
+///
+/// (POV-Ray's order of the ten coefficients `[A, B, C, D, E, F, G, H, I, J]`),
+/// optionally clipped to a box: hits outside it are not reported.
+///
+/// - Implicit function: the given F, multiplied by a positive power of two and
+///   evaluated in a frame q = s·p scaled by a power of two that brings the
+///   shape's size near 1 (so that no coefficient under- or overflows at any
+///   scale); normals are ∇F normalised, toward increasing F (flip the signs of
+///   all coefficients to flip them).
+/// - Surface parameters: none natural: u = v = 0.
+/// - Bounds: the clip box if any; the ellipsoid's box if A is definite (and the
+///   surface not empty); infinite otherwise (the accelerators then test it with
+///   every ray).
+/// - The quick reject: the bounding sphere of a finite box.
+///
+/// # Error bound
+///
+/// The ray origin is moved to the point of the ray closest to the quadric's
+/// centre (−½A⁻¹b when A is invertible and that point is not far, else the clip
+/// box's centre, else the origin) before the coefficients a = dᵀAd,
+/// h = dᵀ(Ao + b/2), c = F(o) are formed; the discriminant h² − ac is Kahan's
+/// difference of products (≤ 1.5 ulp) and the roots the q-form. The exact point
+/// at the returned t lies within 8u·(|o − m| + L) of the surface (m the centre,
+/// L the size, distance measured as |F|/|∇F|), as measured in f64 by
+/// `tests/quadrics.rs` (max 2.4), and a ray whose line dips 4u·(|o − m| + L)
+/// inside the surface is never missed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quadric {
+    coefficients: [f32; 10],
+    /// In q: G(q) = qᵀ·a·q + b·q + c.
+    a: Mat3,
+    b: Vec3,
+    c: f32,
+    s: f32,
+    center: Vec3,
+    clip: Option<Aabb>,
+    reject: Option<BoundingSphere>,
+    bounds: Aabb,
+}
+
+impl Quadric {
+    /// The quadric of the ten coefficients (the order above), clipped to `clip`
+    /// if given. `None` if a coefficient is not finite, A, b are all zero, the
+    /// clip box is empty or not finite, or the scaled coefficients leave the
+    /// f32 range.
+    ///
+    /// ```
+    /// use lancer::{Quadric, Ray, Shape, glam::Vec3};
+    /// // The unit sphere: x² + y² + z² − 1 = 0.
+    /// let s = Quadric::new([1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0], None).unwrap();
+    /// let hit = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z)).unwrap();
+    /// assert_eq!((hit.t, hit.normal), (4.0, Vec3::Z));
+    /// // A hyperbolic paraboloid (saddle) y = x² − z², clipped to a box.
+    /// let clip = lancer::Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0));
+    /// let saddle = Quadric::new([1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0], Some(clip)).unwrap();
+    /// let hit = saddle.intersect(&Ray::new(Vec3::new(0.5, 5.0, 0.0), -Vec3::Y)).unwrap();
+    /// assert_eq!(hit.t, 4.75);
+    /// ```
+    pub fn new(coefficients: [f64; 10], clip: Option<Aabb>) -> Option<Quadric> {
+        if coefficients.iter().any(|c| !c.is_finite()) || coefficients[..9].iter().all(|&c| c == 0.0) {
+            return None;
+        }
+        if let Some(b) = clip
+            && (!b.is_finite() || b.is_empty())
+        {
+            return None;
+        }
+        let [ca, cb, cc, cd, ce, cf, cg, ch, ci, cj] = coefficients;
+        let a = DMat3::from_cols(
+            DVec3::new(ca, cd / 2.0, ce / 2.0),
+            DVec3::new(cd / 2.0, cb, cf / 2.0),
+            DVec3::new(ce / 2.0, cf / 2.0, cc),
+        );
+        let b = DVec3::new(cg, ch, ci);
+        // A length L for the scale: the clip box's, else one from the ratios of
+        // the coefficients (√(|c|/|A|), |b|/|A|, |c|/|b|), else 1.
+        let amax = [ca, cb, cc, cd / 2.0, ce / 2.0, cf / 2.0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let bmax = b.abs().max_element();
+        let length = match clip {
+            Some(bx) => (bx.max_abs() as f64).max(f64::MIN_POSITIVE),
+            None => {
+                let mut l = 0.0f64;
+                if amax > 0.0 && cj != 0.0 {
+                    l = l.max((cj.abs() / amax).sqrt());
+                }
+                if amax > 0.0 && bmax > 0.0 {
+                    l = l.max(bmax / amax);
+                }
+                if amax == 0.0 && bmax > 0.0 && cj != 0.0 {
+                    l = l.max(cj.abs() / bmax);
+                }
+                if l > 0.0 && l.is_finite() { l } else { 1.0 }
+            }
+        };
+        let s = f64_pow2_recip(length);
+        // G(q) = F(q/s): A/s², b/s, c; then one power of two for all.
+        let (aq, bq, cq) = (a * (1.0 / (s * s)), b * (1.0 / s), cj);
+        let big = [aq.x_axis.abs().max_element(), aq.y_axis.abs().max_element(), aq.z_axis.abs().max_element()]
+            .iter()
+            .fold(bq.abs().max_element().max(cq.abs()), |m, &x| m.max(x));
+        let k = f64_pow2_recip(big);
+        let (aq, bq, cq) = (aq * k, bq * k, cq * k);
+        let a32 = aq.as_mat3();
+        let (b32, c32) = (bq.as_vec3(), cq as f32);
+        if !(a32.is_finite() && b32.is_finite() && c32.is_finite()) {
+            return None;
+        }
+        // Everything below from the f32 coefficients (the shape they define).
+        let (aq, bq, cq) = (a32.as_dmat3(), b32.as_dvec3(), c32 as f64);
+        let clip_q = clip.map(|bx| Aabb { min: bx.min * s as f32, max: bx.max * s as f32 });
+        let det = aq.determinant();
+        let centre = if det.abs() > 1e-12 * big_norm3(&aq) {
+            let m = aq.inverse() * (bq * -0.5);
+            (m.is_finite() && m.abs().max_element() < 1e6).then_some(m)
+        } else {
+            None
+        };
+        let center = centre.map(|m| m.as_vec3()).or(clip_q.map(|b| b.center())).unwrap_or(Vec3::ZERO);
+        let mut q_box = ellipsoid_box(&aq, bq, cq, centre).unwrap_or(Aabb::INFINITE);
+        if let Some(cb) = clip_q {
+            q_box = q_box.intersection(cb);
+            if q_box.is_empty() {
+                q_box = Aabb::EMPTY;
+            }
+        }
+        let reject = BoundingSphere::around(&q_box);
+        let inv_s = (1.0 / s) as f32;
+        let bounds = if q_box.is_finite() && !q_box.is_empty() {
+            let b = Aabb { min: q_box.min * inv_s, max: q_box.max * inv_s };
+            let pad = (b.extent() + b.min.abs().max(b.max.abs())) * (16.0 * f32::EPSILON);
+            Aabb { min: b.min - pad, max: b.max + pad }
+        } else if q_box.is_empty() {
+            Aabb::EMPTY
+        } else {
+            Aabb::INFINITE
+        };
+        Some(Quadric {
+            coefficients: coefficients.map(|x| x as f32),
+            a: a32,
+            b: b32,
+            c: c32,
+            s: s as f32,
+            center,
+            clip: clip_q,
+            reject,
+            bounds,
+        })
+    }
+
+    /// The ten coefficients as given (rounded to f32), in the order above.
+    pub fn coefficients(&self) -> [f32; 10] {
+        self.coefficients
+    }
+
+    /// The quick conservative reject (the bounding sphere of finite bounds).
+    pub fn may_hit(&self, ray: &Ray) -> bool {
+        match &self.reject {
+            None => true,
+            Some(sphere) => {
+                let sd = ray.dir.abs().max_element().pow2_recip();
+                sphere.may_hit(ray.origin * self.s, ray.dir * sd)
+            }
+        }
+    }
+
+    #[inline]
+    fn g(&self, q: Vec3) -> f32 {
+        q.dot(self.a * q) + self.b.dot(q) + self.c
+    }
+
+    /// The closest hit: (t, hit point in q).
+    #[inline]
+    fn first(&self, ray: &Ray) -> Option<(f32, Vec3)> {
+        if !ray.is_valid() || self.bounds.is_empty() || !self.may_hit(ray) {
+            return None;
+        }
+        let sd = ray.dir.abs().max_element().pow2_recip();
+        let d = ray.dir * sd;
+        let o = ray.origin * self.s;
+        if !o.is_finite() {
+            return None;
+        }
+        let unscale = |tau: f32| (tau as f64 * sd as f64 / self.s as f64) as f32;
+        let tc = -(o - self.center).dot(d) / d.length_squared();
+        let o = o + d * tc;
+        let ad = self.a * d;
+        let a = d.dot(ad);
+        let h = o.dot(ad) + 0.5 * self.b.dot(d);
+        let c = self.g(o);
+        let (s0, s1) = solve_quadratic_half_b(a, h, c)?;
+        for sigma in [s0, s1] {
+            let t = unscale(tc + sigma);
+            if !ray.contains(t) {
+                continue;
+            }
+            let q = o + d * sigma;
+            if !q.is_finite() || self.clip.is_some_and(|b| !b.contains(q)) {
+                continue;
+            }
+            return Some((t, q));
+        }
+        None
+    }
+}
+
+/// 2^−⌊log₂ x⌋ for a positive f64 (clamped to the normal range).
+fn f64_pow2_recip(x: f64) -> f64 {
+    x.pow2_recip()
+}
+
+fn big_norm3(a: &DMat3) -> f64 {
+    let n = a.x_axis.abs().max_element().max(a.y_axis.abs().max_element()).max(a.z_axis.abs().max_element());
+    n * n * n
+}
+
+/// The box of the surface when A is definite: the ellipsoid
+/// (q − m)ᵀA(q − m) = −G(m), half-extents √(−G(m)·(A⁻¹)ᵢᵢ) (A made positive
+/// definite by the sign of F), padded by 1e-6 relative for the f64 rounding of
+/// this computation; an empty box when −G(m) has the wrong sign (no surface).
+fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64, centre: Option<DVec3>) -> Option<Aabb> {
+    let m = centre?;
+    // Sylvester's criterion for ±A.
+    let minors = |a: &DMat3| {
+        let m1 = a.x_axis.x;
+        let m2 = a.x_axis.x * a.y_axis.y - a.x_axis.y * a.y_axis.x;
+        (m1, m2, a.determinant())
+    };
+    let (m1, m2, m3) = minors(a);
+    let sign = if m1 > 0.0 && m2 > 0.0 && m3 > 0.0 {
+        1.0
+    } else if m1 < 0.0 && m2 > 0.0 && m3 < 0.0 {
+        -1.0
+    } else {
+        return None;
+    };
+    let (a, b, c) = (*a * sign, b * sign, c * sign);
+    let gm = 0.5 * b.dot(m) + c; // G(m) with A·m = −b/2
+    if !(gm < 0.0) {
+        return Some(Aabb::EMPTY);
+    }
+    let inv = a.inverse();
+    let h = DVec3::new(inv.x_axis.x, inv.y_axis.y, inv.z_axis.z) * -gm;
+    let h = DVec3::new(h.x.max(0.0).sqrt(), h.y.max(0.0).sqrt(), h.z.max(0.0).sqrt()) * (1.0 + 1e-6);
+    let b = Aabb { min: (m - h).as_vec3(), max: (m + h).as_vec3() };
+    b.is_finite().then_some(b)
+}
+
+impl Shape for Quadric {
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let (t, q) = self.first(ray)?;
+        let normal = normal_from_gradient(self.a * q * 2.0 + self.b)
+            .unwrap_or_else(|| normal_from_gradient(-ray.dir).unwrap_or(Vec3::Y));
+        Some(Hit { t, prim: 0, u: 0.0, v: 0.0, normal })
+    }
+
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.first(ray).is_some()
+    }
+}
+
+impl Implicit for Quadric {
+    #[inline]
+    fn value(&self, p: Vec3) -> f32 {
+        self.g(p * self.s)
+    }
+
+    #[inline]
+    fn gradient(&self, p: Vec3) -> Vec3 {
+        let q = p * self.s;
+        (self.a * q * 2.0 + self.b) * self.s
+    }
+
+    fn value_f64(&self, p: DVec3) -> f64 {
+        let q = p * self.s as f64;
+        q.dot(self.a.as_dmat3() * q) + self.b.as_dvec3().dot(q) + self.c as f64
+    }
+
+    fn gradient_f64(&self, p: DVec3) -> DVec3 {
+        let s = self.s as f64;
+        let q = p * s;
+        (self.a.as_dmat3() * q * 2.0 + self.b.as_dvec3()) * s
+    }
+
+    fn value_error(&self, p: Vec3) -> f32 {
+        // qᵀ(Aq): 3 + 3 roundings per term, then b·q and c: γ(10) of the sum of
+        // the magnitudes of every term.
+        let q = (p * self.s).abs();
+        let abs_a = Mat3::from_cols(self.a.x_axis.abs(), self.a.y_axis.abs(), self.a.z_axis.abs());
+        gamma(10) * (q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs())
+    }
+}
