@@ -3,6 +3,10 @@
 use crate::{Aabb, Hit, Ray, Shape, Transform};
 use glam::Vec3;
 
+/// Direction magnitudes outside [2⁻⁶⁰, 2⁶⁰] are rescaled before the transform.
+const EXTREME_LOW: f32 = 8.673617e-19;
+const EXTREME_HIGH: f32 = 1.1529215e18;
+
 /// A shape modelled in its own frame and placed by `transform` (object → world).
 ///
 /// Intersection takes the ray into object space by the inverse transform without
@@ -50,6 +54,24 @@ impl<S: Shape> Instance<S> {
         &self.transform
     }
 
+    /// The object-space ray and the factor to multiply its hits' t by (1 unless
+    /// the direction is extreme). A direction below 2⁻⁶⁰ or above 2⁶⁰ in
+    /// magnitude is first multiplied by the power of two s that brings it near 1
+    /// (its interval divided by s, so a hit at t' means t = s·t'): transformed as
+    /// it is, a subnormal direction keeps only a few bits through the matrix
+    /// product. Powers of two are exact, so no t changes otherwise.
+    #[inline]
+    fn local_ray(&self, ray: &Ray) -> (Ray, f32) {
+        let m = ray.dir.abs().max_element();
+        if (EXTREME_LOW..=EXTREME_HIGH).contains(&m) || !m.is_finite() {
+            return (self.transform.ray_to_object(ray), 1.0);
+        }
+        let s = crate::numeric::Real::pow2_recip(m);
+        let inv_s = 1.0 / s;
+        let scaled = Ray { origin: ray.origin, t_min: ray.t_min * inv_s, dir: ray.dir * s, t_max: ray.t_max * inv_s };
+        (self.transform.ray_to_object(&scaled), s)
+    }
+
     /// An object-space hit brought to world space: only the normal changes.
     #[inline]
     fn to_world(&self, mut hit: Hit) -> Hit {
@@ -64,12 +86,20 @@ impl<S: Shape> Shape for Instance<S> {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let local = self.transform.ray_to_object(ray);
-        self.shape.intersect(&local).map(|h| self.to_world(h))
+        let (local, s) = self.local_ray(ray);
+        let mut h = self.shape.intersect(&local)?;
+        h.t *= s;
+        // Only a rescaled ray can round out of its interval here (t' near the
+        // ends of the f32 range).
+        ray.contains(h.t).then(|| self.to_world(h))
     }
 
     fn occluded(&self, ray: &Ray) -> bool {
-        self.shape.occluded(&self.transform.ray_to_object(ray))
+        match self.local_ray(ray) {
+            (local, 1.0) => self.shape.occluded(&local),
+            // Rescaled: the same interval check as `intersect`.
+            _ => self.intersect(ray).is_some(),
+        }
     }
 
     fn shading_normal(&self, hit: &Hit) -> Vec3 {

@@ -562,3 +562,30 @@ fn plane_hit_beyond_the_f32_range_is_a_miss() {
         None => assert!(!plane.occluded(&ray)),
     }
 }
+
+/// Instance: a subnormal direction (≈ 10⁻⁴² toward a shape of size 10⁻²⁰) kept
+/// only a few bits through the inverse transform, so the object-space ray
+/// pointed elsewhere (hit points hundreds of tolerance units outside the box,
+/// for an ellipsoid). Now an extreme direction is rescaled by a power of two
+/// first: the hit equals that of the same ray with a normal direction.
+#[test]
+fn instance_with_a_subnormal_direction() {
+    let xf = Transform::scale(Vec3::new(0.5, 1.8, 1.7))
+        .unwrap()
+        .then(&Transform::rotate(Vec3::new(-0.5, -0.4, 0.76), 80.0).unwrap())
+        .unwrap();
+    for shape in [
+        Box::new(Instance::new(Sphere::new(Vec3::ZERO, 1e-20).unwrap(), xf)) as Box<dyn Shape>,
+        Box::new(Instance::new(Ellipsoid::new(Vec3::new(1.3e-20, 1e-20, 0.7e-20)).unwrap(), xf)),
+    ] {
+        let origin = Vec3::new(1.6e-19, 6.8e-21, -7.6e-20);
+        // Subnormal components (≈ 10⁻⁴², a few bits each); the same direction
+        // scaled by 2⁷⁷ (exact) is an ordinary one.
+        let dir = Vec3::new(-1.6e-19, -6.8e-21, 7.6e-20) * 2f32.powi(-77);
+        assert!(dir.x.abs() < f32::MIN_POSITIVE);
+        let tiny = shape.intersect(&Ray::new(origin, dir)).expect("aimed at the centre");
+        let normal = shape.intersect(&Ray::new(origin, dir * 2f32.powi(77))).expect("aimed at the centre");
+        assert_close(tiny.t * 2f32.powi(-77), normal.t as f64, 1e-6);
+        assert!((tiny.normal - normal.normal).length() < 1e-6);
+    }
+}

@@ -27,10 +27,12 @@ use glam::{DMat3, DVec3, Mat3, Vec3};
 ///
 /// # Error bound
 ///
-/// The ray origin is moved to the point of the ray closest to the quadric's
-/// centre (−½A⁻¹b when A is invertible and that point is not far, else the clip
-/// box's centre, else the origin) before the coefficients a = dᵀAd,
-/// h = dᵀ(Ao + b/2), c = F(o) are formed; the discriminant h² − ac is Kahan's
+/// F is rewritten at construction, in f64, about the quadric's centre m
+/// (−½A⁻¹b when A is invertible, else the clip box's centre, else the origin):
+/// F(p) = δᵀAδ + b_mᵀδ + k_m, δ = p − m, so that a quadric far from the origin
+/// keeps its shape in f32 coefficients. The ray origin is moved to the point of
+/// the ray closest to m before the coefficients a = dᵀAd, h = dᵀ(Aδ + b_m/2),
+/// c = F(o) are formed; the discriminant h² − ac is Kahan's
 /// difference of products (≤ 1.5 ulp) and the roots the q-form. The exact point
 /// at the returned t lies within 8u·(|o − m| + L) of the surface (m the centre,
 /// L the size, distance measured as |F|/|∇F|), as measured in f64 by
@@ -39,7 +41,8 @@ use glam::{DMat3, DVec3, Mat3, Vec3};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quadric {
     coefficients: [f32; 10],
-    /// In q: G(q) = qᵀ·a·q + b·q + c.
+    /// In q = s·p, about the centre m (`center`, in q): G = δᵀ·a·δ + b·δ + c,
+    /// δ = q − m.
     a: Mat3,
     b: Vec3,
     c: f32,
@@ -84,51 +87,66 @@ impl Quadric {
             DVec3::new(ce / 2.0, cf / 2.0, cc),
         );
         let b = DVec3::new(cg, ch, ci);
+        let amax = abs_max(&a);
+        // The centre m: −½A⁻¹b when A is invertible (and the point finite), else
+        // the clip box's centre, else the origin; rounded to f32, the point the
+        // kernel expands F about. F(p) = δᵀAδ + b_mᵀδ + k_m with δ = p − m,
+        // b_m = ∇F(m), k_m = F(m), formed in f64 from the given coefficients: a
+        // quadric far from the origin then loses nothing to the rounding of its
+        // coefficients (written about the origin, a sphere of radius r at
+        // distance D keeps only ~u·D²/r² of its radius).
+        let det = a.determinant();
+        let centre = (amax > 0.0 && det.abs() > 1e-12 * amax * amax * amax)
+            .then(|| a.inverse() * (b * -0.5))
+            .filter(|m| m.is_finite() && m.abs().max_element() < f32::MAX as f64 / 4.0);
+        let m32 = match (centre, clip) {
+            (Some(m), _) => m.as_vec3(),
+            (None, Some(bx)) => bx.center(),
+            (None, None) => Vec3::ZERO,
+        };
+        let m = m32.as_dvec3();
+        let bm = b + a * m * 2.0;
+        let km = m.dot(a * m) + b.dot(m) + cj;
         // A length L for the scale: the clip box's, else one from the ratios of
-        // the coefficients (√(|c|/|A|), |b|/|A|, |c|/|b|), else 1.
-        let amax = [ca, cb, cc, cd / 2.0, ce / 2.0, cf / 2.0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let bmax = b.abs().max_element();
+        // the centred coefficients (√(|k|/|A|), |b_m|/|A|, |k|/|b_m|), else 1.
+        let bmax = bm.abs().max_element();
         let length = match clip {
-            Some(bx) => (bx.max_abs() as f64).max(f64::MIN_POSITIVE),
+            Some(bx) => (bx.extent().max_element() as f64 * 0.5).max(f64::MIN_POSITIVE),
             None => {
                 let mut l = 0.0f64;
-                if amax > 0.0 && cj != 0.0 {
-                    l = l.max((cj.abs() / amax).sqrt());
+                if amax > 0.0 && km != 0.0 {
+                    l = l.max((km.abs() / amax).sqrt());
                 }
                 if amax > 0.0 && bmax > 0.0 {
                     l = l.max(bmax / amax);
                 }
-                if amax == 0.0 && bmax > 0.0 && cj != 0.0 {
-                    l = l.max(cj.abs() / bmax);
+                if amax == 0.0 && bmax > 0.0 && km != 0.0 {
+                    l = l.max(km.abs() / bmax);
                 }
                 if l > 0.0 && l.is_finite() { l } else { 1.0 }
             }
         };
         let s = f64_pow2_recip(length);
-        // G(q) = F(q/s): A/s², b/s, c; then one power of two for all.
-        let (aq, bq, cq) = (a * (1.0 / (s * s)), b * (1.0 / s), cj);
-        let big = [aq.x_axis.abs().max_element(), aq.y_axis.abs().max_element(), aq.z_axis.abs().max_element()]
-            .iter()
-            .fold(bq.abs().max_element().max(cq.abs()), |m, &x| m.max(x));
+        // In q = s·p: G(q) = δᵀ(A/s²)δ + (b_m/s)ᵀδ + k_m, δ = q − s·m; then one
+        // power of two for all.
+        let (aq, bq, cq) = (a * (1.0 / (s * s)), bm * (1.0 / s), km);
+        let big = abs_max(&aq).max(bq.abs().max_element()).max(cq.abs());
         let k = f64_pow2_recip(big);
         let (aq, bq, cq) = (aq * k, bq * k, cq * k);
         let a32 = aq.as_mat3();
         let (b32, c32) = (bq.as_vec3(), cq as f32);
-        if !(a32.is_finite() && b32.is_finite() && c32.is_finite()) {
+        let center = m32 * s as f32;
+        if !(a32.is_finite() && b32.is_finite() && c32.is_finite() && center.is_finite()) {
             return None;
         }
         // Everything below from the f32 coefficients (the shape they define).
         let (aq, bq, cq) = (a32.as_dmat3(), b32.as_dvec3(), c32 as f64);
         let clip_q = clip.map(|bx| Aabb { min: bx.min * s as f32, max: bx.max * s as f32 });
-        let det = aq.determinant();
-        let centre = if det.abs() > 1e-12 * big_norm3(&aq) {
-            let m = aq.inverse() * (bq * -0.5);
-            (m.is_finite() && m.abs().max_element() < 1e6).then_some(m)
-        } else {
-            None
+        let mut q_box = match ellipsoid_box(&aq, bq, cq) {
+            Some(b) if !b.is_empty() => Aabb { min: b.min + center, max: b.max + center },
+            Some(b) => b,
+            None => Aabb::INFINITE,
         };
-        let center = centre.map(|m| m.as_vec3()).or(clip_q.map(|b| b.center())).unwrap_or(Vec3::ZERO);
-        let mut q_box = ellipsoid_box(&aq, bq, cq, centre).unwrap_or(Aabb::INFINITE);
         if let Some(cb) = clip_q {
             q_box = q_box.intersection(cb);
             if q_box.is_empty() {
@@ -175,12 +193,13 @@ impl Quadric {
         }
     }
 
+    /// G at δ = q − m.
     #[inline]
-    fn g(&self, q: Vec3) -> f32 {
-        q.dot(self.a * q) + self.b.dot(q) + self.c
+    fn g(&self, delta: Vec3) -> f32 {
+        delta.dot(self.a * delta) + self.b.dot(delta) + self.c
     }
 
-    /// The closest hit: (t, hit point in q).
+    /// The closest hit: (t, the hit point's δ = q − m).
     #[inline]
     fn first(&self, ray: &Ray) -> Option<(f32, Vec3)> {
         if !ray.is_valid() || self.bounds.is_empty() || !self.may_hit(ray) {
@@ -193,8 +212,11 @@ impl Quadric {
             return None;
         }
         let unscale = |tau: f32| (tau as f64 * sd as f64 / self.s as f64) as f32;
-        let tc = -(o - self.center).dot(d) / d.length_squared();
-        let o = o + d * tc;
+        // δ = q − m: the origin relative to the centre, moved to the point of
+        // the ray closest to it.
+        let rel = o - self.center;
+        let tc = -rel.dot(d) / d.length_squared();
+        let o = rel + d * tc;
         let ad = self.a * d;
         let a = d.dot(ad);
         let h = o.dot(ad) + 0.5 * self.b.dot(d);
@@ -205,11 +227,11 @@ impl Quadric {
             if !ray.contains(t) {
                 continue;
             }
-            let q = o + d * sigma;
-            if !q.is_finite() || self.clip.is_some_and(|b| !b.contains(q)) {
+            let delta = o + d * sigma;
+            if !delta.is_finite() || self.clip.is_some_and(|b| !b.contains(delta + self.center)) {
                 continue;
             }
-            return Some((t, q));
+            return Some((t, delta));
         }
         None
     }
@@ -220,17 +242,16 @@ fn f64_pow2_recip(x: f64) -> f64 {
     x.pow2_recip()
 }
 
-fn big_norm3(a: &DMat3) -> f64 {
-    let n = a.x_axis.abs().max_element().max(a.y_axis.abs().max_element()).max(a.z_axis.abs().max_element());
-    n * n * n
+fn abs_max(a: &DMat3) -> f64 {
+    a.x_axis.abs().max_element().max(a.y_axis.abs().max_element()).max(a.z_axis.abs().max_element())
 }
 
-/// The box of the surface when A is definite: the ellipsoid
-/// (q − m)ᵀA(q − m) = −G(m), half-extents √(−G(m)·(A⁻¹)ᵢᵢ) (A made positive
-/// definite by the sign of F), padded by 1e-6 relative for the f64 rounding of
-/// this computation; an empty box when −G(m) has the wrong sign (no surface).
-fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64, centre: Option<DVec3>) -> Option<Aabb> {
-    let m = centre?;
+/// The box of G(δ) = δᵀAδ + bᵀδ + c = 0 when A is definite: the ellipsoid
+/// (δ − m)ᵀA(δ − m) = −G(m) about m = −½A⁻¹b, half-extents √(−G(m)·(A⁻¹)ᵢᵢ)
+/// (A made positive definite by the sign of G), padded by 1e-6 relative for the
+/// f64 rounding of this computation; an empty box when −G(m) has the wrong sign
+/// (no surface); `None` when A is not definite.
+fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
     // Sylvester's criterion for ±A.
     let minors = |a: &DMat3| {
         let m1 = a.x_axis.x;
@@ -246,6 +267,7 @@ fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64, centre: Option<DVec3>) -> Option<A
         return None;
     };
     let (a, b, c) = (*a * sign, b * sign, c * sign);
+    let m = a.inverse() * (b * -0.5);
     let gm = 0.5 * b.dot(m) + c; // G(m) with A·m = −b/2
     if !(gm < 0.0) {
         return Some(Aabb::EMPTY);
@@ -277,31 +299,31 @@ impl Shape for Quadric {
 impl Implicit for Quadric {
     #[inline]
     fn value(&self, p: Vec3) -> f32 {
-        self.g(p * self.s)
+        self.g(p * self.s - self.center)
     }
 
     #[inline]
     fn gradient(&self, p: Vec3) -> Vec3 {
-        let q = p * self.s;
-        (self.a * q * 2.0 + self.b) * self.s
+        let delta = p * self.s - self.center;
+        (self.a * delta * 2.0 + self.b) * self.s
     }
 
     fn value_f64(&self, p: DVec3) -> f64 {
-        let q = p * self.s as f64;
-        q.dot(self.a.as_dmat3() * q) + self.b.as_dvec3().dot(q) + self.c as f64
+        let delta = p * self.s as f64 - self.center.as_dvec3();
+        delta.dot(self.a.as_dmat3() * delta) + self.b.as_dvec3().dot(delta) + self.c as f64
     }
 
     fn gradient_f64(&self, p: DVec3) -> DVec3 {
         let s = self.s as f64;
-        let q = p * s;
-        (self.a.as_dmat3() * q * 2.0 + self.b.as_dvec3()) * s
+        let delta = p * s - self.center.as_dvec3();
+        (self.a.as_dmat3() * delta * 2.0 + self.b.as_dvec3()) * s
     }
 
     fn value_error(&self, p: Vec3) -> f32 {
-        // qᵀ(Aq): 3 + 3 roundings per term, then b·q and c: γ(10) of the sum of
-        // the magnitudes of every term.
-        let q = (p * self.s).abs();
+        // δᵀ(Aδ): 3 + 3 roundings per term, then b·δ and c, and δ's own
+        // subtraction: γ(11) of the sum of the magnitudes of every term.
+        let q = (p * self.s - self.center).abs();
         let abs_a = Mat3::from_cols(self.a.x_axis.abs(), self.a.y_axis.abs(), self.a.z_axis.abs());
-        gamma(10) * (q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs())
+        gamma(11) * (q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs())
     }
 }
