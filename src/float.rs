@@ -163,6 +163,19 @@ pub fn cos_f64(x: f64) -> f64 {
     }
 }
 
+/// `f64` tangent (radians).
+#[inline(always)]
+pub fn tan_f64(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.tan()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::tan(x)
+    }
+}
+
 /// `f64` two-argument arc tangent: the angle of (x, y) in (−π, π].
 #[inline(always)]
 pub fn atan2_f64(y: f64, x: f64) -> f64 {

@@ -41,7 +41,7 @@ impl Cone {
         if !(degrees > 0.0 && degrees < 90.0) {
             return None;
         }
-        let k = (degrees as f64).to_radians().tan();
+        let k = crate::float::tan_f64((degrees as f64).to_radians());
         Cone::with_slope(k as f32, y_min, y_max, caps)
     }
 
