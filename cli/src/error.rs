@@ -12,12 +12,21 @@ pub const EXIT_FAILURE: u8 = 2;
 pub enum CliError {
     /// Bad input file (or an output file that cannot be written).
     Input(InputError),
+    /// Arguments that parse but do not make sense together.
+    Usage(String),
 }
 
 impl CliError {
     /// An I/O or other failure concerning `path`.
     pub fn file(path: &Path, message: impl fmt::Display) -> CliError {
         CliError::Input(InputError::new(path, message.to_string()))
+    }
+}
+
+impl CliError {
+    /// A usage error (exit status 2, like clap's).
+    pub fn usage(message: impl fmt::Display) -> CliError {
+        CliError::Usage(message.to_string())
     }
 }
 
@@ -31,6 +40,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Input(e) => write!(f, "{e}"),
+            CliError::Usage(m) => f.write_str(m),
         }
     }
 }

@@ -3,6 +3,7 @@
 //! Every failure is one line on stderr, `lancer: error: FILE[:LINE]: cause`, and
 //! exit status 2 (usage errors too, as clap reports them). Success is status 0.
 
+mod accuracy;
 mod bench;
 mod error;
 mod raygen;
@@ -26,6 +27,8 @@ enum Command {
     Gen(raygen::GenArgs),
     /// Compare accelerators: build time, memory, Mrays/s per mesh and ray kind.
     Bench(bench::BenchArgs),
+    /// Measure every intersection routine and variant against f64 references: errors, false misses, ns/call.
+    Accuracy(accuracy::AccuracyArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +37,7 @@ fn main() -> ExitCode {
         Command::Trace(args) => trace::run(&args),
         Command::Gen(args) => raygen::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Accuracy(args) => accuracy::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

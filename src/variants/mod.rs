@@ -9,7 +9,7 @@
 //!
 //! | routine | variants | what differs |
 //! |---|---|---|
-//! | [`sphere`] | textbook, coefficient q-form, perpendicular + textbook roots, kernel | how Δ and the roots are formed |
+//! | [`sphere`] | textbook, coefficient q-form, perpendicular + textbook roots, f64 offset (a candidate), kernel | how Δ, c₀ and the roots are formed |
 //! | [`quadratic`] | textbook, q-form (plain Δ), q-form (one-FMA Δ), kernel | Δ without/with FMA, roots with/without cancellation |
 //! | [`quadratic`] (discriminant alone) | plain, one FMA, Kahan | b² − 4ac with 0, 1, 2 fused operations |
 //! | [`triangle`] | Möller–Trumbore edges excluded / included / FMA products, watertight | consistency at shared edges, product rounding |

@@ -29,16 +29,20 @@ pub enum SphereVariant {
     CoefficientQform,
     /// [`perpendicular_textbook_roots`]: the kernel's Δ, textbook roots.
     PerpendicularTextbook,
+    /// [`f64_offset_roots`]: the kernel's forms with f = o − c and
+    /// c₀ = |f|² − r² in f64 (a candidate improvement, not the kernel).
+    F64Offset,
     /// [`Sphere::roots`]: the kernel (perpendicular Δ, q-form).
     Kernel,
 }
 
 impl SphereVariant {
     /// Every variant, the kernel's last.
-    pub const ALL: [SphereVariant; 4] = [
+    pub const ALL: [SphereVariant; 5] = [
         SphereVariant::Textbook,
         SphereVariant::CoefficientQform,
         SphereVariant::PerpendicularTextbook,
+        SphereVariant::F64Offset,
         SphereVariant::Kernel,
     ];
 
@@ -48,6 +52,7 @@ impl SphereVariant {
             SphereVariant::Textbook => "textbook",
             SphereVariant::CoefficientQform => "coeff-kahan-qform",
             SphereVariant::PerpendicularTextbook => "perp-textbook",
+            SphereVariant::F64Offset => "f64-offset",
             SphereVariant::Kernel => "kernel",
         }
     }
@@ -59,6 +64,7 @@ impl SphereVariant {
             SphereVariant::Textbook => textbook_roots(sphere, ray),
             SphereVariant::CoefficientQform => coefficient_qform_roots(sphere, ray),
             SphereVariant::PerpendicularTextbook => perpendicular_textbook_roots(sphere, ray),
+            SphereVariant::F64Offset => f64_offset_roots(sphere, ray),
             SphereVariant::Kernel => sphere.roots(ray),
         }
     }
@@ -148,6 +154,40 @@ pub fn perpendicular_textbook_roots(sphere: &Sphere, ray: &Ray) -> Option<(f32, 
     }
     let root = sqrt(discrim);
     Some(((-h - root) / a, (-h + root) / a))
+}
+
+/// The kernel's perpendicular discriminant and q-form, but with the offset
+/// f = o − c and c₀ = |f|² − r² formed in f64 (the difference of two f32 is
+/// exact there unless their exponents differ by more than 29, each square is
+/// exact, and the three additions round by a few u₆₄) and rounded to f32 once. Near the surface (|f| ≈ r) c₀ is a small
+/// difference of large numbers: in f32 it keeps only the rounding of |f|²
+/// (≈ u·r² absolute), so the small root c₀/q is off by a large *relative* error
+/// although the point o + t·d is off by only ≈ u·r; from f64 the small root is
+/// within a few ulps. (Without the kernel's power-of-two scaling: magnitudes
+/// beyond ~1e±19 under- or overflow here.)
+#[inline]
+pub fn f64_offset_roots(sphere: &Sphere, ray: &Ray) -> Option<(f32, f32)> {
+    if !ray.is_valid() {
+        return None;
+    }
+    let f64_f = ray.origin.as_dvec3() - sphere.center.as_dvec3();
+    let r = sphere.radius;
+    let f = f64_f.as_vec3();
+    let d = ray.dir;
+    let a = d.dot(d);
+    let h = f.dot(d);
+    let l = f - d * (h / a);
+    let discrim = a * (r * r - l.dot(l));
+    if !(discrim >= 0.0) || !discrim.is_finite() || !a.is_finite() {
+        return None;
+    }
+    let c = (f64_f.length_squared() - r as f64 * r as f64) as f32;
+    let q = -(h + sqrt(discrim).copysign(h));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (c / q, q / a);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
 }
 
 #[cfg(test)]
