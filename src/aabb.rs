@@ -154,15 +154,22 @@ impl Aabb {
 /// A ray prepared for many slab tests: origin and the reciprocal direction.
 ///
 /// Zero (or subnormal) direction components get a huge finite reciprocal of the
-/// right sign instead of ±∞, so `(bound − origin)·inv` is never `0·∞ = NaN` when
-/// the origin lies on a slab plane: the ray then counts as inside that slab, the
-/// conservative answer (Embree's `rcp_safe` does the same).
+/// right sign instead of ±∞, so `(bound − origin)·inv` is never `0·∞ = NaN`
+/// (Embree's `rcp_safe` does the same). A component that is exactly ±0 is
+/// handled apart: the ray stays in the slab for all t if its origin lies in the
+/// closed slab, and never enters it otherwise. (The huge reciprocal alone would
+/// give an origin *on* a face the interval (−∞, 0] or [0, +∞), by the sign of the
+/// zero: a ray lying in a box's face plane would miss the box.)
 #[derive(Clone, Copy, Debug)]
 pub struct SlabRay {
     /// Ray origin.
     pub origin: Vec3,
     /// Safe reciprocal of the direction.
     pub inv_dir: Vec3,
+    /// The axes where the direction is exactly ±0.
+    parallel: glam::BVec3,
+    /// Whether any is (the per-box test then takes the slow path).
+    any_parallel: bool,
 }
 
 /// |d| below this is treated as ±this in the reciprocal: 1/1e-30 = 1e30 stays finite.
@@ -175,7 +182,8 @@ impl SlabRay {
         let d = ray.dir;
         let safe = |x: f32| if x.abs() < MIN_DIR { MIN_DIR.copysign(x) } else { x };
         let inv_dir = Vec3::new(1.0 / safe(d.x), 1.0 / safe(d.y), 1.0 / safe(d.z));
-        SlabRay { origin: ray.origin, inv_dir }
+        let parallel = d.cmpeq(Vec3::ZERO);
+        SlabRay { origin: ray.origin, inv_dir, parallel, any_parallel: parallel.any() }
     }
 
     /// The slab test against `[t_min, t_max]`: `(t_enter, t_exit)` of the overlap, or
@@ -189,9 +197,17 @@ impl SlabRay {
     pub fn intersect(&self, b: &Aabb, t_min: f32, t_max: f32) -> Option<(f32, f32)> {
         let t0 = (b.min - self.origin) * self.inv_dir;
         let t1 = (b.max - self.origin) * self.inv_dir;
-        let near = t0.min(t1);
+        let mut near = t0.min(t1);
         // Ize 2013: 1 + 2γ(3) makes the far distances conservative.
-        let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+        let mut far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+        if self.any_parallel {
+            let inside = b.min.cmple(self.origin) & self.origin.cmple(b.max);
+            if (self.parallel & !inside).any() {
+                return None;
+            }
+            near = Vec3::select(self.parallel, Vec3::NEG_INFINITY, near);
+            far = Vec3::select(self.parallel, Vec3::INFINITY, far);
+        }
         let enter = near.max_element().max(t_min);
         let exit = far.min_element().min(t_max);
         if enter <= exit { Some((enter, exit)) } else { None }
@@ -220,6 +236,35 @@ mod tests {
         assert!(t0 <= 1.0 && t1 >= 2.0);
         let away = Ray::new(Vec3::new(-0.1, 0.5, -1.0), Vec3::Z);
         assert!(b.intersect(&away).is_none());
+    }
+
+    #[test]
+    fn rays_lying_in_a_face_plane_hit() {
+        // Origins on the min and the max face of each axis, directions with +0 and −0
+        // in that axis, and a flat box (min = max on that axis).
+        let b = Aabb::new(Vec3::ZERO, Vec3::ONE);
+        let flat = Aabb::new(Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5));
+        for a in 0..3 {
+            for face in [0.0f32, 1.0] {
+                for zero in [0.0f32, -0.0] {
+                    let (mut o, mut d) = (Vec3::splat(0.5), Vec3::ZERO);
+                    let along = (a + 1) % 3;
+                    o[a] = face;
+                    o[along] = -2.0;
+                    d[along] = 1.0;
+                    d[a] = zero;
+                    let (t0, t1) = b.intersect(&Ray::new(o, d)).unwrap_or_else(|| panic!("axis {a} face {face} {d:?}"));
+                    assert!(t0 <= 2.0 && t1 >= 3.0, "axis {a} face {face}: ({t0}, {t1})");
+                    // Just off the face: a miss.
+                    o[a] = if face == 0.0 { -1e-7 } else { 1.0 + 1e-7 };
+                    assert!(b.intersect(&Ray::new(o, d)).is_none());
+                }
+            }
+        }
+        let r = Ray::new(Vec3::new(-1.0, 0.5, 0.5), Vec3::new(1.0, 0.0, -0.0));
+        let (t0, t1) = flat.intersect(&r).unwrap();
+        assert!(t0 <= 1.0 && t1 >= 2.0);
+        assert!(flat.intersect(&Ray::new(Vec3::new(-1.0, 0.5, 0.5f32.next_up()), Vec3::X)).is_none());
     }
 
     #[test]
