@@ -1,6 +1,6 @@
 //! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
 
-use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Primitives, WideBvh};
+use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Grid, GridConfig, Primitives, WideBvh};
 use crate::{Hit, Ray};
 
 /// Which accelerator to build.
@@ -13,6 +13,8 @@ pub enum AccelKind {
     Bvh,
     /// The binary SAH BVH, whatever the primitives (for comparisons).
     Bvh2,
+    /// The uniform grid.
+    Grid,
     /// Brute force below [`AUTO_BRUTE_MAX`] primitives, else the best measured
     /// structure (the BVH: see `docs/accel.md` for the measurements).
     #[default]
@@ -24,7 +26,7 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 3] = [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2];
+    pub const ALL: [AccelKind; 4] = [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -32,6 +34,7 @@ impl AccelKind {
             AccelKind::Brute => "brute",
             AccelKind::Bvh => "bvh",
             AccelKind::Bvh2 => "bvh2",
+            AccelKind::Grid => "grid",
             AccelKind::Auto => "auto",
         }
     }
@@ -60,6 +63,8 @@ pub enum AnyAccel {
     Bvh(Bvh),
     /// The 4-wide triangle BVH.
     WideBvh(WideBvh),
+    /// Uniform grid.
+    Grid(Grid),
 }
 
 macro_rules! dispatch {
@@ -68,6 +73,7 @@ macro_rules! dispatch {
             AnyAccel::Brute($a) => $e,
             AnyAccel::Bvh($a) => $e,
             AnyAccel::WideBvh($a) => $e,
+            AnyAccel::Grid($a) => $e,
         }
     };
 }
@@ -78,6 +84,7 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
     fn build(prims: &P, kind: &AccelKind) -> AnyAccel {
         match kind.resolve(prims.len()) {
             AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
+            AccelKind::Grid => AnyAccel::Grid(Grid::build(prims, &GridConfig::default())),
             AccelKind::Bvh if prims.triangles().is_some() => {
                 AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))
             }
