@@ -293,6 +293,38 @@ proptest! {
     }
 }
 
+/// Axis-parallel rays whose origins take their other two coordinates from vertices:
+/// they lie exactly in the face planes of primitive and node boxes (a ±0 direction
+/// component), through vertices on box edges — where a slab test that turns
+/// (face − o)·(1/±0) into 0 culls a box the ray touches.
+#[test]
+fn rays_in_box_face_planes_agree_with_brute_force() {
+    for (kind, seed) in [(Soup::Identical, 1), (Soup::Random, 2), (Soup::Closed, 3), (Soup::Coplanar, 4)] {
+        let mesh = soup(kind, 200, seed, 1.0, Vec3::ZERO);
+        let mut rng = Rng(seed);
+        let mut rays = Vec::new();
+        for _ in 0..300 {
+            let p = mesh.positions()[rng.below(mesh.positions().len())];
+            let q = mesh.positions()[rng.below(mesh.positions().len())];
+            let a = rng.below(3);
+            let mut o = p;
+            o[a] = if rng.below(2) == 0 { -3.0 } else { 3.0 };
+            // The other coordinates from one vertex, or mixed from two (an edge's box).
+            o[(a + 1) % 3] = q[(a + 1) % 3];
+            let mut d = Vec3::ZERO;
+            d[a] = -o[a].signum();
+            // Both signs of zero in the parallel components.
+            for b in 0..3 {
+                if b != a && rng.below(2) == 0 {
+                    d[b] = -0.0;
+                }
+            }
+            rays.push(Ray::new(o, d));
+        }
+        check_all_kinds(&mesh, &rays).unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+    }
+}
+
 #[test]
 fn empty_and_tiny_sets() {
     let empty = TriangleMesh::new(vec![], vec![]).unwrap();

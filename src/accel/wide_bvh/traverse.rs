@@ -25,6 +25,10 @@ struct Slab4 {
     /// Row of the near plane per axis (0/1, 2/3, 4/5); the far row is `near ^ 1`.
     near: [usize; 3],
     t_min: Vec4,
+    /// Axes where the direction is exactly ±0: no slab distances there (the safe
+    /// reciprocal would make an origin on a face plane miss), only whether the
+    /// origin lies in the closed slab (see [`SlabRay`]).
+    parallel: [bool; 3],
 }
 
 /// Ize 2013: the far distances padded by 1 + 2γ(3) make the test conservative.
@@ -42,6 +46,7 @@ impl Slab4 {
             inv: [Vec4::splat(i.x), Vec4::splat(i.y), Vec4::splat(i.z)],
             near: [row(0, i.x), row(1, i.y), row(2, i.z)],
             t_min: Vec4::splat(ray.t_min),
+            parallel: [ray.dir.x == 0.0, ray.dir.y == 0.0, ray.dir.z == 0.0],
         }
     }
 
@@ -52,14 +57,20 @@ impl Slab4 {
         let b = &node.bounds;
         let mut tn = self.t_min;
         let mut tf = Vec4::splat(f32::INFINITY);
+        let mut inside = 0b1111;
         for axis in 0..3 {
+            if self.parallel[axis] {
+                let (lo, hi) = (Vec4::from_array(b[2 * axis]), Vec4::from_array(b[2 * axis + 1]));
+                inside &= (lo.cmple(self.org[axis]) & self.org[axis].cmple(hi)).bitmask();
+                continue;
+            }
             let near = Vec4::from_array(b[self.near[axis]]);
             let far = Vec4::from_array(b[self.near[axis] ^ 1]);
             tn = tn.max((near - self.org[axis]) * self.inv[axis]);
             tf = tf.min((far - self.org[axis]) * self.inv[axis]);
         }
         let tf = (tf * FAR_PAD).min(Vec4::splat(t_max));
-        (tn, tn.cmple(tf).bitmask())
+        (tn, tn.cmple(tf).bitmask() & inside)
     }
 }
 
