@@ -54,6 +54,7 @@ pub use instance::Instance;
 pub use ray::Ray;
 pub use shape::{
     Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, FillRule, Hyperboloid, Implicit, MeshError, Paraboloid, Plane,
-    Polygon, PolygonError, Quadric, Shape, Sheets, Sphere, Triangle, TriangleMesh, WatertightRay, normal_from_gradient,
+    Polygon, PolygonError, Quadric, QuarticSolver, Shape, Sheets, Sphere, Torus, TorusQuartic, Triangle, TriangleMesh,
+    WatertightRay, normal_from_gradient,
 };
 pub use transform::Transform;

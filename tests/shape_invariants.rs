@@ -2,7 +2,7 @@
 //! Sphere, Plane, Disk, Triangle, ConvexPolygon, Polygon (both fill rules),
 //! TriangleMesh (an icosphere and a soup with degenerate triangles), the
 //! quadrics (Ellipsoid, Cylinder capped and infinite, Cone, Paraboloid,
-//! Hyperboloid of one and two sheets, the general Quadric), and an `Instance` of
+//! Hyperboloid of one and two sheets, the general Quadric), the Torus, and an `Instance` of
 //! each under a random transform.
 //!
 //! For random rays — aimed at the shape, or with NaN, ±∞, zero or subnormal
@@ -16,7 +16,7 @@ use glam::{DVec3, Vec3};
 use lancer::procedural::icosphere;
 use lancer::{
     Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, FillRule, Hyperboloid, Instance, Paraboloid, Plane, Polygon,
-    Quadric, Ray, Shape, Sheets, Sphere, Transform, Triangle, TriangleMesh,
+    Quadric, Ray, Shape, Sheets, Sphere, Torus, Transform, Triangle, TriangleMesh,
 };
 use proptest::prelude::*;
 
@@ -113,7 +113,7 @@ fn shape_params() -> impl Strategy<Value = ShapeParams> {
 }
 
 /// How many kinds `build` makes.
-const KINDS: u8 = 18;
+const KINDS: u8 = 19;
 
 fn build(p: &ShapeParams) -> Subject {
     let size = 10f64.powf(p.scale_exp);
@@ -185,6 +185,7 @@ fn build(p: &ShapeParams) -> Subject {
                     Hyperboloid::new(Sheets::Two, s * j(0), s * j(1), -3.0 * s, 3.0 * s, false)
                         .map(|x| Box::new(x) as _),
                 ),
+                18 => ("Torus", Torus::new(s, s * (0.05 + 0.9 * p.jitter[0] as f32)).map(|x| Box::new(x) as _)),
                 _ => {
                     // Centred at c: the only quadric subject not at the origin.
                     let q = quadric();

@@ -12,7 +12,9 @@ mod real;
 
 pub use error_bound::{UNIT_ROUNDOFF, gamma, next_float_down, next_float_up};
 pub use ferrari::{cardano_cubic_roots, ferrari_quartic_roots};
-pub use polynomial_roots::{Roots, eval_error_bound, eval_polynomial, polynomial_roots, polynomial_roots_in};
+pub use polynomial_roots::{
+    Roots, eval_error_bound, eval_polynomial, polynomial_roots, polynomial_roots_in, polynomial_roots_in_with,
+};
 pub use products::{difference_of_products, sum_of_products, two_product};
 pub use quadratic::{solve_quadratic, solve_quadratic_half_b};
 pub use real::Real;

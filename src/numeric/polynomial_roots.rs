@@ -148,7 +148,46 @@ pub fn polynomial_roots_in<T: Real>(coeffs: &[T], lo: T, hi: T) -> Roots<T> {
         return out;
     }
     if let Some(p) = Poly::new(coeffs) {
-        roots_rec(&p, lo, hi, &mut out);
+        roots_rec(&p, &p, lo, hi, &mut out);
+    }
+    out
+}
+
+/// [`polynomial_roots_in`] with the polynomial's *signs* taken from a more
+/// accurate evaluation of the same function: `value(x)` returns (v, e), v an
+/// approximation of p(x) (same scale: v ≈ Σ cᵢ xⁱ) and e a bound on its error.
+///
+/// The coefficients still give the structure — the critical points that cut
+/// [lo, hi] into monotone pieces, and the derivative of each Newton step — but
+/// every sign that decides whether a root exists (at the ends of the pieces and
+/// in the refinement) and every "touches zero" test at an extremum is `value`'s.
+/// This is the refinement Orellana & De Michele (TOMS 2020, §4) recommend: the
+/// coefficients of a quartic formed in working precision carry rounding of the
+/// size of Σ|cᵢ||x|ⁱ, which can dwarf the function's own rounding near its
+/// zeros (a torus: the factored F is accurate to its tube's size, the expanded
+/// quartic to the bounding sphere's fourth power). With it, the guarantee of the
+/// module documentation holds with `value`'s bound e in place of Horner's:
+/// each root is bracketed to 2u·|x| by a sign change of v, and so lies within
+/// e(x)/|p′(x)| of a true root of the function `value` evaluates, to first order.
+///
+/// Degree ≤ 2 is solved in closed form from the coefficients (`value` unused).
+///
+/// ```
+/// use lancer::numeric::{eval_error_bound, eval_polynomial, polynomial_roots_in_with};
+/// // (x − 1)(x − 2)(x − 3)(x − 4), its values from the factored form.
+/// let c = [24.0f32, -50.0, 35.0, -10.0, 1.0];
+/// let f = |x: f32| ((x - 1.0) * (x - 2.0) * (x - 3.0) * (x - 4.0), 8.0 * f32::EPSILON * eval_error_bound(&c, x));
+/// let r = polynomial_roots_in_with(&c, 0.0, 10.0, f);
+/// assert_eq!(r.as_slice(), &[1.0, 2.0, 3.0, 4.0]);
+/// ```
+pub fn polynomial_roots_in_with<T: Real, F: Fn(T) -> (T, T)>(coeffs: &[T], lo: T, hi: T, value: F) -> Roots<T> {
+    let mut out = Roots::new();
+    if !(lo <= hi) || !lo.is_finite() || !hi.is_finite() {
+        return out;
+    }
+    if let Some(p) = Poly::new(coeffs) {
+        let ev = Oracle { d: p.derivative_or_zero(), f: value };
+        roots_rec(&p, &ev, lo, hi, &mut out);
     }
     out
 }
@@ -170,7 +209,7 @@ pub fn polynomial_roots<T: Real>(coeffs: &[T]) -> Roots<T> {
     let Some(p) = Poly::new(coeffs) else { return Roots::new() };
     let b = p.root_bound();
     let mut out = Roots::new();
-    roots_rec(&p, -b, b, &mut out);
+    roots_rec(&p, &p, -b, b, &mut out);
     out
 }
 
@@ -203,6 +242,11 @@ impl<T: Real> Poly<T> {
             d[i - 1] = self.c[i] * T::from_f64(i as f64);
         }
         Poly { c: d, n: self.n - 1 }
+    }
+
+    /// The derivative, or the zero polynomial (n = 0, c = 0) for a constant.
+    fn derivative_or_zero(&self) -> Poly<T> {
+        if self.n == 0 { Poly { c: [T::ZERO; 5], n: 0 } } else { self.derivative() }
     }
 
     fn coeffs(&self) -> &[T] {
@@ -276,8 +320,51 @@ impl<T: Real> Poly<T> {
     }
 }
 
-/// The roots of `p` in [lo, hi] appended to `out`, ascending.
-fn roots_rec<T: Real>(p: &Poly<T>, lo: T, hi: T, out: &mut Roots<T>) {
+/// How the refinement evaluates the polynomial: its sign with an error bound,
+/// and its sign with a Newton step.
+trait Evaluate<T> {
+    /// (v, e): v with the sign of p(x), e a bound on v's error (same scale).
+    fn value_and_bound(&self, x: T) -> (T, T);
+    /// (v, s): v as above and the Newton step s ≈ p(x)/p′(x).
+    fn value_and_step(&self, x: T) -> (T, T);
+}
+
+impl<T: Real> Evaluate<T> for Poly<T> {
+    #[inline]
+    fn value_and_bound(&self, x: T) -> (T, T) {
+        Poly::value_and_bound(self, x)
+    }
+    #[inline]
+    fn value_and_step(&self, x: T) -> (T, T) {
+        Poly::value_and_step(self, x)
+    }
+}
+
+/// A caller's accurate evaluation of p, with the derivative from the
+/// coefficients for the Newton steps.
+struct Oracle<T, F> {
+    d: Poly<T>,
+    f: F,
+}
+
+impl<T: Real, F: Fn(T) -> (T, T)> Evaluate<T> for Oracle<T, F> {
+    #[inline]
+    fn value_and_bound(&self, x: T) -> (T, T) {
+        (self.f)(x)
+    }
+    #[inline]
+    fn value_and_step(&self, x: T) -> (T, T) {
+        let (v, _) = (self.f)(x);
+        let dv = eval_polynomial(self.d.coeffs(), x);
+        // A zero or non-finite derivative gives an infinite or NaN step, which
+        // the refinement rejects (it bisects instead).
+        (v, v / dv)
+    }
+}
+
+/// The roots of `p` in [lo, hi] appended to `out`, ascending; the signs of `p`
+/// from `ev` (`p` itself, or an oracle for it).
+fn roots_rec<T: Real, E: Evaluate<T>>(p: &Poly<T>, ev: &E, lo: T, hi: T, out: &mut Roots<T>) {
     match p.n {
         0 => {}
         1 => {
@@ -289,7 +376,8 @@ fn roots_rec<T: Real>(p: &Poly<T>, lo: T, hi: T, out: &mut Roots<T>) {
         2 => quadratic(p.c[2], p.c[1], p.c[0], lo, hi, out),
         _ => {
             let mut crit = Roots::new();
-            roots_rec(&p.derivative(), lo, hi, &mut crit);
+            let dp = p.derivative();
+            roots_rec(&dp, &dp, lo, hi, &mut crit);
             // The ends of the monotone pieces: lo, the critical points, hi.
             let mut xs = [T::ZERO; 6];
             let mut k = 0;
@@ -303,7 +391,7 @@ fn roots_rec<T: Real>(p: &Poly<T>, lo: T, hi: T, out: &mut Roots<T>) {
             k += 1;
             let mut vs = [(T::ZERO, T::ZERO); 6];
             for i in 0..k {
-                vs[i] = p.value_and_bound(xs[i]);
+                vs[i] = ev.value_and_bound(xs[i]);
             }
             let mut last_end_root: Option<T> = None;
             for i in 0..k {
@@ -331,7 +419,7 @@ fn roots_rec<T: Real>(p: &Poly<T>, lo: T, hi: T, out: &mut Roots<T>) {
                 if i + 1 < k {
                     let y1 = vs[i + 1].0;
                     if y1 != T::ZERO && !same_sign(y0, y1) {
-                        out.push(refine(p, x0, xs[i + 1], y0, y1));
+                        out.push(refine(ev, x0, xs[i + 1], y0, y1));
                     }
                 }
             }
@@ -349,7 +437,7 @@ fn same_sign<T: Real>(a: T, b: T) -> bool {
 /// Newton's method inside the bracket, bisection (in ulps) whenever a step leaves
 /// it or converges only linearly, until the bracket is at most 2u·|x| wide (adjacent
 /// floats, or one float between); then the end of smaller |p̂|.
-fn refine<T: Real>(p: &Poly<T>, mut a: T, mut b: T, mut va: T, mut vb: T) -> T {
+fn refine<T: Real, E: Evaluate<T>>(p: &E, mut a: T, mut b: T, mut va: T, mut vb: T) -> T {
     let two_u = T::UNIT_ROUNDOFF * T::from_f64(2.0);
     let a_negative = va < T::ZERO;
     let closed = |a: T, b: T| b - a <= two_u * a.abs().max(b.abs()) || a.next_up() >= b;

@@ -20,6 +20,7 @@ mod plane;
 mod polygon;
 mod quadric;
 mod sphere;
+mod torus;
 mod triangle;
 
 pub use cone::Cone;
@@ -35,6 +36,7 @@ pub use plane::Plane;
 pub use polygon::{FillRule, Polygon};
 pub use quadric::Quadric;
 pub use sphere::Sphere;
+pub use torus::{QuarticSolver, Torus, TorusQuartic};
 pub use triangle::{Triangle, WatertightRay};
 
 pub(crate) mod planar;

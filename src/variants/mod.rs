@@ -13,6 +13,7 @@
 //! | [`quadratic`] | textbook, q-form (plain Δ), q-form (one-FMA Δ), kernel | Δ without/with FMA, roots with/without cancellation |
 //! | [`quadratic`] (discriminant alone) | plain, one FMA, Kahan | b² − 4ac with 0, 1, 2 fused operations |
 //! | [`triangle`] | Möller–Trumbore edges excluded / included / FMA products, watertight | consistency at shared edges, product rounding |
+//! | torus: [`QuarticSolver`] (run by [`crate::Torus::intersect_with`]) | Ferrari, bracketed on the expanded quartic, bracketed with the factored F's signs (kernel) | closed form vs bracketed roots; whose rounding decides the signs |
 //!
 //! "With FMA" means [`crate::float::mul_add`]: the hardware instruction when the
 //! crate is compiled with the `fma` target feature (e.g. `-C target-cpu=native` on
@@ -25,6 +26,7 @@ pub mod quadratic;
 pub mod sphere;
 pub mod triangle;
 
+pub use crate::shape::QuarticSolver;
 pub use quadratic::{DiscriminantVariant, QuadraticVariant};
 pub use sphere::SphereVariant;
 pub use triangle::{EdgeRule, TriangleVariant};
