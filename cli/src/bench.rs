@@ -14,9 +14,9 @@
 //! (`--features counters`); they are printed as "-" without it, because counting
 //! is compiled out of the fast path.
 
+use crate::engine::{Engine, parse_engine};
 use crate::error::CliError;
 use crate::raygen::{RayKind, generate};
-use crate::trace::parse_accel;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use lancer::accel::{Accel, AccelKind, Accelerated, AnyAccel, counters};
@@ -35,9 +35,10 @@ pub struct BenchArgs {
     /// OBJ meshes (default: the procedural set).
     meshes: Vec<PathBuf>,
     /// Accelerators to compare, comma-separated (default: every structure but brute
-    /// force, which is slow on big meshes: name it to include it).
-    #[arg(long, value_delimiter = ',', value_parser = parse_accel)]
-    accel: Vec<AccelKind>,
+    /// force, which is slow on big meshes: name it to include it). `embree` and
+    /// `embree-fast` add Embree on the same rays (needs the `embree` feature).
+    #[arg(long, value_delimiter = ',', value_parser = parse_engine)]
+    accel: Vec<Engine>,
     /// Ray kinds, comma-separated: primary, diffuse, shadow (any-hit), random.
     #[arg(long, value_delimiter = ',', value_enum, default_values_t = [RayKind::Primary, RayKind::Diffuse, RayKind::Shadow])]
     rays: Vec<RayKind>,
@@ -64,8 +65,8 @@ pub struct BenchArgs {
     svg: Option<PathBuf>,
 }
 
-fn default_accels() -> Vec<AccelKind> {
-    AccelKind::ALL.into_iter().filter(|&k| k != AccelKind::Brute).collect()
+fn default_accels() -> Vec<Engine> {
+    AccelKind::ALL.into_iter().filter(|&k| k != AccelKind::Brute).map(Engine::Lancer).collect()
 }
 
 /// One measured cell of the table.
@@ -76,7 +77,8 @@ pub struct Cell {
     pub accel: &'static str,
     pub kind: RayKind,
     pub build_ms: f64,
-    pub mib: f64,
+    /// Heap MiB of the structure (unknown for Embree).
+    pub mib: Option<f64>,
     pub mrays_per_s: f64,
     pub hits: usize,
     pub visits_per_ray: Option<f64>,
@@ -109,27 +111,26 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     for (name, mesh) in &meshes {
         bar.set_message(format!("{name}: generating rays"));
         let sets = ray_sets(name, mesh, args)?;
-        for &kind in &accels {
-            bar.set_message(format!("{name}: building {}", kind.name()));
-            let accel = Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind);
-            let stats = Accel::<TriangleMesh>::stats(accel.accel());
-            for (ray_kind, rays) in &sets {
-                bar.set_message(format!("{name}: {} {:?}", stats.name, ray_kind));
-                let (best, hits) = trace(&accel, rays, *ray_kind == RayKind::Shadow, args.repeat);
-                let (visits, tests) = count(&accel, rays, *ray_kind == RayKind::Shadow);
-                cells.push(Cell {
-                    mesh: name.clone(),
-                    triangles: mesh.triangle_count(),
-                    accel: if kind == AccelKind::Auto { "auto" } else { stats.name },
-                    kind: *ray_kind,
-                    build_ms: stats.build_seconds * 1e3,
-                    mib: stats.bytes as f64 / (1024.0 * 1024.0),
-                    mrays_per_s: rays.len() as f64 / best / 1e6,
-                    hits,
-                    visits_per_ray: visits,
-                    tests_per_ray: tests,
-                });
-                bar.inc(1);
+        for &engine in &accels {
+            bar.set_message(format!("{name}: building {}", engine.name()));
+            match engine {
+                Engine::Lancer(kind) => {
+                    let accel = Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind);
+                    let stats = Accel::<TriangleMesh>::stats(accel.accel());
+                    let label = if kind == AccelKind::Auto { "auto" } else { stats.name };
+                    let built =
+                        Built { label, build_ms: stats.build_seconds * 1e3, mib: Some(stats.bytes as f64 / MIB) };
+                    measure(&accel, name, mesh, &built, &sets, args, &bar, &mut cells);
+                }
+                #[cfg(not(feature = "embree"))]
+                Engine::Embree(_) => unreachable!("parse_engine refuses embree without the feature"),
+                #[cfg(feature = "embree")]
+                Engine::Embree(mode) => {
+                    let accel = crate::embree::EmbreeMesh::build(mesh.clone(), mode)
+                        .map_err(|e| CliError::file(Path::new(name), e))?;
+                    let built = Built { label: engine.name(), build_ms: accel.build_seconds() * 1e3, mib: None };
+                    measure(&accel, name, mesh, &built, &sets, args, &bar, &mut cells);
+                }
             }
         }
     }
@@ -148,6 +149,48 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         std::fs::write(p, svg(&cells)).map_err(|e| CliError::file(p, e))?;
     }
     Ok(())
+}
+
+const MIB: f64 = 1024.0 * 1024.0;
+
+/// What every cell of one built structure shares.
+struct Built {
+    label: &'static str,
+    build_ms: f64,
+    mib: Option<f64>,
+}
+
+/// Traces every ray set against one built structure, one cell per set.
+#[allow(clippy::too_many_arguments)]
+fn measure(
+    shape: &impl Shape,
+    name: &str,
+    mesh: &TriangleMesh,
+    built: &Built,
+    sets: &[(RayKind, Vec<Ray>)],
+    args: &BenchArgs,
+    bar: &ProgressBar,
+    cells: &mut Vec<Cell>,
+) {
+    for (ray_kind, rays) in sets {
+        bar.set_message(format!("{name}: {} {:?}", built.label, ray_kind));
+        let any_hit = *ray_kind == RayKind::Shadow;
+        let (best, hits) = trace(shape, rays, any_hit, args.repeat);
+        let (visits, tests) = if built.mib.is_some() { count(shape, rays, any_hit) } else { (None, None) };
+        cells.push(Cell {
+            mesh: name.to_string(),
+            triangles: mesh.triangle_count(),
+            accel: built.label,
+            kind: *ray_kind,
+            build_ms: built.build_ms,
+            mib: built.mib,
+            mrays_per_s: rays.len() as f64 / best / 1e6,
+            hits,
+            visits_per_ray: visits,
+            tests_per_ray: tests,
+        });
+        bar.inc(1);
+    }
 }
 
 fn stem(p: &Path) -> String {
@@ -239,7 +282,7 @@ fn table(cells: &[Cell], markdown: bool) -> String {
                 c.accel.to_string(),
                 kind_name(c.kind).to_string(),
                 format!("{:.1}", c.build_ms),
-                format!("{:.2}", c.mib),
+                c.mib.map_or("-".into(), |m| format!("{m:.2}")),
                 format!("{:.3}", c.mrays_per_s),
                 opt(c.visits_per_ray),
                 opt(c.tests_per_ray),

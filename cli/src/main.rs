@@ -5,6 +5,9 @@
 
 mod accuracy;
 mod bench;
+#[cfg(feature = "embree")]
+mod embree;
+mod engine;
 mod error;
 mod raygen;
 mod trace;

@@ -8,22 +8,15 @@
 //! the loaded scene to a structure ready to trace, and `best_trace_s` the best of
 //! `--repeat` passes over all rays.
 
+use crate::engine::{Engine, parse_engine};
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use lancer::accel::AccelKind;
+use lancer::accel::AccelStats;
 use lancer::io::{HitRecord, encode_hits, encode_occlusion, read_rays};
 use lancer::scene::load_scene_or_mesh;
 use lancer::{Ray, Shape};
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// Parses an `--accel` name.
-pub fn parse_accel(name: &str) -> Result<AccelKind, String> {
-    AccelKind::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = AccelKind::ALL.iter().map(|k| k.name()).chain(["auto"]).collect();
-        format!("unknown accelerator `{name}` (expected one of: {})", names.join(", "))
-    })
-}
 
 /// Arguments of `lancer trace`.
 #[derive(Args)]
@@ -44,9 +37,10 @@ pub struct TraceArgs {
     /// Print one JSON line of figures instead of a sentence.
     #[arg(long)]
     json: bool,
-    /// The accelerator for every mesh and for the scene's top level.
-    #[arg(long, default_value = "auto", value_parser = parse_accel)]
-    accel: AccelKind,
+    /// The accelerator for every mesh and for the scene's top level, or `embree` /
+    /// `embree-fast` (an .obj mesh only; needs the `embree` feature).
+    #[arg(long, default_value = "auto", value_parser = parse_engine)]
+    accel: Engine,
 }
 
 /// The query `lancer trace` answers.
@@ -69,23 +63,46 @@ impl Query {
 
 /// Runs `lancer trace`.
 pub fn run(args: &TraceArgs) -> Result<(), CliError> {
-    let scene = load_scene_or_mesh(&args.scene, args.accel)?;
-    let rays = read_rays(&args.rays)?;
-    // The loader built every accelerator; its clock covers exactly that.
-    let stats = scene.accel_stats();
-    let build_ms = stats.build_seconds * 1e3;
-    let accel = &scene;
+    match args.accel {
+        Engine::Lancer(kind) => {
+            let scene = load_scene_or_mesh(&args.scene, kind)?;
+            // The loader built every accelerator; its clock covers exactly that.
+            let stats = scene.accel_stats();
+            trace_with(args, &scene, Some(&stats), stats.build_seconds)
+        }
+        Engine::Embree(mode) => embree(args, mode),
+    }
+}
 
+#[cfg(feature = "embree")]
+fn embree(args: &TraceArgs, mode: crate::engine::EmbreeMode) -> Result<(), CliError> {
+    if !args.scene.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) {
+        return Err(CliError::file(&args.scene, "the embree engine traces .obj meshes only"));
+    }
+    let mesh = lancer::io::load_obj(&args.scene)?;
+    let shape = crate::embree::EmbreeMesh::build(mesh, mode).map_err(|e| CliError::file(&args.scene, e))?;
+    trace_with(args, &shape, None, shape.build_seconds())
+}
+
+#[cfg(not(feature = "embree"))]
+fn embree(_: &TraceArgs, _: crate::engine::EmbreeMode) -> Result<(), CliError> {
+    unreachable!("parse_engine refuses embree without the feature")
+}
+
+/// Traces the ray file against `shape` and writes the output and the summary.
+fn trace_with(args: &TraceArgs, shape: &impl Shape, stats: Option<&AccelStats>, build_s: f64) -> Result<(), CliError> {
+    let rays = read_rays(&args.rays)?;
+    let build_ms = build_s * 1e3;
     let (bytes, hits, best) = match args.query {
         Query::Closest => {
             let mut out = vec![HitRecord::MISS; rays.len()];
-            let best = best_of(args.repeat, || trace_closest(accel, &rays, &mut out));
+            let best = best_of(args.repeat, || trace_closest(shape, &rays, &mut out));
             let hits = out.iter().filter(|h| h.is_hit()).count();
             (encode_hits(&out), hits, best)
         }
         Query::Occluded => {
             let mut out = vec![false; rays.len()];
-            let best = best_of(args.repeat, || trace_occluded(accel, &rays, &mut out));
+            let best = best_of(args.repeat, || trace_occluded(shape, &rays, &mut out));
             let hits = out.iter().filter(|&&o| o).count();
             (encode_occlusion(&out), hits, best)
         }
@@ -93,33 +110,40 @@ pub fn run(args: &TraceArgs) -> Result<(), CliError> {
     std::fs::write(&args.out, bytes).map_err(|e| CliError::file(&args.out, e))?;
 
     let mrays = if best > 0.0 { rays.len() as f64 / best / 1e6 } else { 0.0 };
+    let structure = stats.map_or(args.accel.name(), |s| s.name);
     if args.json {
-        let line = serde_json::json!({
+        let mut line = serde_json::json!({
             "accel": args.accel.name(),
             "query": args.query.name(),
-            "primitives": scene.primitive_count(),
+            "primitives": shape.primitive_count(),
             "rays": rays.len(),
             "hits": hits,
             "build_ms": round(build_ms, 3),
             "best_trace_s": round(best, 6),
             "mrays_per_s": round(mrays, 4),
-            "structure": stats.name,
-            "nodes": stats.nodes,
-            "leaves": stats.leaves,
-            "depth": stats.depth,
-            "references": stats.references,
-            "refs_per_prim": round(stats.refs_per_prim(), 4),
-            "max_leaf": stats.max_leaf,
-            "bytes": stats.bytes,
+            "structure": structure,
         });
+        if let Some(stats) = stats {
+            let extra = serde_json::json!({
+                "nodes": stats.nodes,
+                "leaves": stats.leaves,
+                "depth": stats.depth,
+                "references": stats.references,
+                "refs_per_prim": round(stats.refs_per_prim(), 4),
+                "max_leaf": stats.max_leaf,
+                "bytes": stats.bytes,
+            });
+            if let (Some(l), serde_json::Value::Object(e)) = (line.as_object_mut(), extra) {
+                l.extend(e);
+            }
+        }
         println!("{line}");
     } else {
         println!(
-            "{} ({}) {} rays against {} primitives: {hits} {}, best pass {best:.4} s ({mrays:.3} Mrays/s), wrote {}",
+            "{} ({structure}) {} rays against {} primitives: {hits} {}, best pass {best:.4} s ({mrays:.3} Mrays/s), wrote {}",
             args.query.name(),
-            stats.name,
             rays.len(),
-            scene.primitive_count(),
+            shape.primitive_count(),
             if args.query == Query::Closest { "hits" } else { "occluded" },
             args.out.display()
         );
