@@ -1,6 +1,7 @@
 //! `--accel embree`: Embree through lancer's own FFI answers the same ray files as
 //! lancer (feature `embree`), and a build without the feature refuses it clearly.
 
+#[cfg(feature = "embree")]
 use lancer::io::decode_hits;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -9,6 +10,7 @@ fn lancer(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lancer")).args(args).output().expect("run lancer")
 }
 
+#[cfg(feature = "embree")]
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lancer-embree-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
