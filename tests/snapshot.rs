@@ -128,6 +128,13 @@ fn kind(g: &Geometry) -> String {
         Geometry::Triangle(_) => "triangle".into(),
         Geometry::ConvexPolygon(_) => "convex polygon".into(),
         Geometry::Polygon(_) => "polygon".into(),
+        Geometry::Ellipsoid(_) => "ellipsoid".into(),
+        Geometry::Cylinder(_) => "cylinder".into(),
+        Geometry::Cone(_) => "cone".into(),
+        Geometry::Paraboloid(_) => "paraboloid".into(),
+        Geometry::Hyperboloid(_) => "hyperboloid".into(),
+        Geometry::Quadric(_) => "quadric".into(),
+        Geometry::Torus(_) => "torus".into(),
         Geometry::Mesh(m) => format!("mesh of {} triangles", m.primitives().triangle_count()),
         Geometry::Instance(i) => format!("instance of {}", kind(i.shape())),
     }

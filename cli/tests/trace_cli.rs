@@ -95,6 +95,83 @@ fn traces_a_scene_file() {
     assert_eq!(u32::from_le_bytes(h[4..8].try_into().unwrap()), 0);
 }
 
+/// The implicit shapes of `fixtures/implicit.toml`, each hit by a ray down −z
+/// at a point where t is known in closed form (f64, from the fixture's numbers).
+#[test]
+fn traces_the_implicit_shapes() {
+    let ellipsoid_t = 10.0 - 1.0 / (0.25f64 + 0.75 / 0.16).sqrt(); // rotated 30° about y
+    // The torus (R = 0.8, r = 0.25) scaled by 1.5 in y, rotated 60° about x, at
+    // x = 7: the first sign change of (ρ − R)² + y² − r² along the ray, bisected.
+    let torus_t = |x: f64| {
+        let (c, s) = (60f64.to_radians().cos(), 60f64.to_radians().sin());
+        let g = |t: f64| {
+            let (px, py, pz) = (x - 7.0, 0.0, 10.0 - t);
+            let (ox, oy, oz) = (px, (c * py + s * pz) / 1.5, -s * py + c * pz);
+            ((ox * ox + oz * oz).sqrt() - 0.8).powi(2) + oy * oy - 0.0625
+        };
+        let mut lo = 0.0;
+        while g(lo + 1e-3) > 0.0 {
+            lo += 1e-3;
+        }
+        let mut hi = lo + 1e-3;
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            if g(m) > 0.0 { lo = m } else { hi = m }
+        }
+        lo
+    };
+    let cases: [([f32; 2], u32, f64, f64); 8] = [
+        ([-6.0, 0.0], 0, ellipsoid_t, 1e-5),
+        ([-3.5, 0.0], 3, 9.25, 1e-5),                  // the cylinder's cap at y_max
+        ([-1.5, 0.0], 6, 8.8, 1e-5),                   // the cone's cap
+        ([0.5, 0.0], 7, 10.0 - 0.32f64.sqrt(), 1e-5),  // the bowl's side at y = 0.5
+        ([2.5, 0.0], 10, 9.6, 1e-5),                   // the hyperboloid's waist
+        ([4.5, -0.2], 11, 10.0 - 0.2f64.sqrt(), 1e-5), // the saddle
+        ([7.8, 0.0], 12, torus_t(7.8), 1e-5),          // the tilted torus's tube
+        ([7.0, 0.0], u32::MAX, f64::INFINITY, 0.0),    // through its hole
+    ];
+    let rays = tmp("implicit.rays");
+    let bytes: Vec<u8> = cases
+        .iter()
+        .flat_map(|(xy, ..)| ray_record([xy[0], xy[1], 10.0], 0.0, [0.0, 0.0, -1.0], f32::INFINITY))
+        .collect();
+    std::fs::write(&rays, bytes).unwrap();
+    let hits = tmp("implicit.hits");
+    let scene = fixtures().join("implicit.toml");
+    let out =
+        lancer(&["trace", scene.to_str().unwrap(), rays.to_str().unwrap(), "--out", hits.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((json["primitives"].as_u64(), json["hits"].as_u64()), (Some(13), Some(7)));
+    let h = std::fs::read(&hits).unwrap();
+    for (i, (xy, prim, t, tol)) in cases.iter().enumerate() {
+        let got_t = f32::from_le_bytes(h[16 * i..16 * i + 4].try_into().unwrap()) as f64;
+        let got_prim = u32::from_le_bytes(h[16 * i + 4..16 * i + 8].try_into().unwrap());
+        assert_eq!(got_prim, *prim, "ray at {xy:?}: t = {got_t}");
+        assert!(got_t == *t || (got_t - t).abs() <= *tol, "ray at {xy:?}: t = {got_t}, want {t}");
+    }
+}
+
+#[test]
+fn bad_implicit_parameters_name_file_and_line() {
+    let rays = tmp("r4.rays");
+    std::fs::write(&rays, ray_record([0.0; 3], 0.0, [0.0, 0.0, 1.0], 1.0)).unwrap();
+    let sphere = "[[object]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\n\n";
+    for (name, body, needle) in [
+        ("fat_torus.toml", "[[object]]\nshape = \"torus\"\nmajor = 1\nminor = 1.5\n", "0 < minor < major"),
+        ("no_minor.toml", "[[object]]\nshape = \"torus\"\nmajor = 1\n", "minor"),
+        ("short_quadric.toml", "[[object]]\nshape = \"quadric\"\ncoefficients = [1, 2, 3]\n", "length 10"),
+        ("three_sheets.toml", "[[object]]\nshape = \"hyperboloid\"\nsheets = 3\na = 1\nc = 1\n", "sheets"),
+    ] {
+        let scene = tmp(name);
+        std::fs::write(&scene, format!("{sphere}{body}")).unwrap();
+        let out =
+            lancer(&["trace", scene.to_str().unwrap(), rays.to_str().unwrap(), "--out", tmp("o4").to_str().unwrap()]);
+        let err = assert_one_line_error(&out, name, Some(6));
+        assert!(err.contains(needle), "{err}");
+    }
+}
+
 #[test]
 fn missing_files_are_one_line_errors() {
     let rays = tmp("one.rays");

@@ -2,7 +2,10 @@
 //! inner loop, and `Clone` for free).
 
 use crate::accel::{AccelKind, Accelerated, AnyAccel};
-use crate::{Aabb, ConvexPolygon, Disk, Hit, Instance, Plane, Polygon, Ray, Shape, Sphere, Triangle, TriangleMesh};
+use crate::{
+    Aabb, Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, Hit, Hyperboloid, Instance, Paraboloid, Plane, Polygon,
+    Quadric, Ray, Shape, Sphere, Torus, Triangle, TriangleMesh,
+};
 use alloc::boxed::Box;
 use alloc::sync::Arc;
 use glam::Vec3;
@@ -22,6 +25,20 @@ pub enum Geometry {
     ConvexPolygon(ConvexPolygon),
     /// A general polygon.
     Polygon(Polygon),
+    /// An ellipsoid.
+    Ellipsoid(Ellipsoid),
+    /// A cylinder (infinite or clipped, open or capped).
+    Cylinder(Cylinder),
+    /// A cone.
+    Cone(Cone),
+    /// A paraboloid.
+    Paraboloid(Paraboloid),
+    /// A hyperboloid of one or two sheets.
+    Hyperboloid(Hyperboloid),
+    /// The general quadric.
+    Quadric(Quadric),
+    /// A torus.
+    Torus(Torus),
     /// A triangle mesh with its own accelerator, shared: instancing the same mesh
     /// costs neither a copy nor a second build.
     Mesh(Arc<AccelMesh>),
@@ -48,6 +65,13 @@ macro_rules! dispatch {
             Geometry::Triangle($s) => $e,
             Geometry::ConvexPolygon($s) => $e,
             Geometry::Polygon($s) => $e,
+            Geometry::Ellipsoid($s) => $e,
+            Geometry::Cylinder($s) => $e,
+            Geometry::Cone($s) => $e,
+            Geometry::Paraboloid($s) => $e,
+            Geometry::Hyperboloid($s) => $e,
+            Geometry::Quadric($s) => $e,
+            Geometry::Torus($s) => $e,
             Geometry::Mesh($s) => $e,
             Geometry::Instance($s) => $e,
         }
