@@ -1,6 +1,8 @@
 //! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
 
-use super::{Accel, AccelStats, BruteForce, Bvh, BvhConfig, Grid, GridConfig, Primitives, WideBvh};
+use super::{
+    Accel, AccelStats, BruteForce, Bvh, BvhConfig, Grid, GridConfig, KdTree, KdTreeConfig, Primitives, WideBvh,
+};
 use crate::{Hit, Ray};
 
 /// Which accelerator to build.
@@ -15,6 +17,8 @@ pub enum AccelKind {
     Bvh2,
     /// The uniform grid.
     Grid,
+    /// The SAH k-d tree (Wald & Havran 2006).
+    KdTree,
     /// Brute force below [`AUTO_BRUTE_MAX`] primitives, else the best measured
     /// structure (the BVH: see `docs/accel.md` for the measurements).
     #[default]
@@ -26,7 +30,8 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 4] = [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid];
+    pub const ALL: [AccelKind; 5] =
+        [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid, AccelKind::KdTree];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -35,6 +40,7 @@ impl AccelKind {
             AccelKind::Bvh => "bvh",
             AccelKind::Bvh2 => "bvh2",
             AccelKind::Grid => "grid",
+            AccelKind::KdTree => "kdtree",
             AccelKind::Auto => "auto",
         }
     }
@@ -65,6 +71,8 @@ pub enum AnyAccel {
     WideBvh(WideBvh),
     /// Uniform grid.
     Grid(Grid),
+    /// The k-d tree.
+    KdTree(KdTree),
 }
 
 macro_rules! dispatch {
@@ -74,6 +82,7 @@ macro_rules! dispatch {
             AnyAccel::Bvh($a) => $e,
             AnyAccel::WideBvh($a) => $e,
             AnyAccel::Grid($a) => $e,
+            AnyAccel::KdTree($a) => $e,
         }
     };
 }
@@ -85,6 +94,7 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
         match kind.resolve(prims.len()) {
             AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
             AccelKind::Grid => AnyAccel::Grid(Grid::build(prims, &GridConfig::default())),
+            AccelKind::KdTree => AnyAccel::KdTree(KdTree::build(prims, &KdTreeConfig::default())),
             AccelKind::Bvh if prims.triangles().is_some() => {
                 AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))
             }

@@ -10,8 +10,10 @@
 mod any;
 mod brute;
 mod bvh;
+mod clip;
 pub mod counters;
 mod grid;
+mod kdtree;
 mod prim_info;
 mod primitives;
 mod stats;
@@ -21,6 +23,7 @@ pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};
 pub use brute::BruteForce;
 pub use bvh::{Bvh, BvhConfig, SahBuilder};
 pub use grid::{Grid, GridConfig};
+pub use kdtree::{KdTree, KdTreeConfig};
 pub use primitives::{Primitives, ShapeList};
 pub use stats::AccelStats;
 pub use wide_bvh::WideBvh;

@@ -1,5 +1,6 @@
 //! What an accelerator needs of the things it accelerates.
 
+use super::clip::clip_triangle;
 use crate::shape::WatertightRay;
 use crate::{Aabb, Hit, Ray, Shape, TriangleMesh};
 use alloc::vec::Vec;
@@ -141,46 +142,6 @@ impl Primitives for TriangleMesh {
     fn prim_shading_normal(&self, hit: &Hit) -> Vec3 {
         Shape::shading_normal(self, hit)
     }
-}
-
-/// The box of the part of a triangle inside `clip`: Sutherland–Hodgman clipping of
-/// the triangle against the six slab planes (Havran 2000, "split clipping"), padded
-/// by an ulp so that rounding never shrinks it below the exact answer.
-pub(crate) fn clip_triangle(tri: [Vec3; 3], clip: &Aabb) -> Aabb {
-    let full = Aabb::from_points(tri);
-    let inter = full.intersection(*clip);
-    if inter.is_empty() || inter == full {
-        return inter;
-    }
-    // Up to 3 + 6 vertices after six clips.
-    let mut poly: Vec<Vec3> = tri.to_vec();
-    let mut next: Vec<Vec3> = Vec::with_capacity(9);
-    for axis in 0..3 {
-        for (bound, keep_below) in [(clip.min[axis], false), (clip.max[axis], true)] {
-            next.clear();
-            let inside = |p: Vec3| if keep_below { p[axis] <= bound } else { p[axis] >= bound };
-            for k in 0..poly.len() {
-                let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
-                let (ip, iq) = (inside(p), inside(q));
-                if ip {
-                    next.push(p);
-                }
-                if ip != iq {
-                    let s = (bound - p[axis]) / (q[axis] - p[axis]);
-                    let mut x = p + (q - p) * s;
-                    x[axis] = bound;
-                    next.push(x);
-                }
-            }
-            core::mem::swap(&mut poly, &mut next);
-            if poly.is_empty() {
-                return Aabb::EMPTY;
-            }
-        }
-    }
-    let b = Aabb::from_points(poly.iter().copied());
-    let pad = (b.min.abs().max(b.max.abs())) * f32::EPSILON;
-    Aabb { min: b.min - pad, max: b.max + pad }.intersection(inter)
 }
 
 /// Any shapes as a primitive set: element `i` is primitive `i` (its own primitive
