@@ -43,10 +43,11 @@ pub const MAX_DEPTH: usize = 64;
 pub struct KdTreeConfig {
     /// K_T: the cost of one traversal step. Default 1.
     pub traversal_cost: f32,
-    /// K_I: the cost of one primitive test. Default 1.5: measured with `lancer`'s
-    /// traversal and the watertight triangle test, a triangle test costs about one
-    /// and a half interior-node steps (see `docs/accel.md`; W&H's 15 : 20 is the
-    /// same order).
+    /// K_I: the cost of one primitive test. Default 1.5: a watertight triangle
+    /// test costs more than an interior-node step (W&H's 15 : 20 is the same
+    /// order). `KD_TUNE=1 cargo test --release --test accel_kdtree -- --ignored
+    /// --nocapture` prints build time, memory and Mrays/s under other constants to
+    /// re-tune from.
     pub intersection_cost: f32,
     /// The fraction of the cost waived when a split cuts off empty space. Default
     /// 0.2, i.e. λ = 0.8 on the whole cost, Wald & Havran's value (pbrt-v4 waives
@@ -65,7 +66,9 @@ pub struct KdTreeConfig {
     /// references per bounded primitive. Each node passes its budget to its children
     /// in proportion to their reference counts and only splits that fit the budget
     /// are considered, so the cap holds for the whole tree by construction.
-    /// Default 8 (the shared meshes need 1.5–3.5, see `docs/accel.md`).
+    /// Default 8: a bound against adversarial input (needles, overlapping long
+    /// triangles), not a tuning knob; ordinary meshes stay well below it (`lancer
+    /// bench` reports references per primitive).
     pub max_refs_per_prim: f32,
 }
 

@@ -780,3 +780,109 @@ fn counters_count_visits_and_tests() {
     assert!(!tree.occluded(&m, &Ray::new(Vec3::splat(5.0), Vec3::X)));
     assert_eq!(counters::get(), counters::Counts::default());
 }
+
+/// The lecture's traversal over the same tree, exact intervals, no widening: the
+/// near child first, and the first leaf with a hit ends the search, wherever along
+/// the ray that hit lies. Kept here only to show that the scene below exercises the
+/// case the real traversal must get right.
+fn lecture_traversal(tree: &KdTree, m: &TriangleMesh, ray: &Ray) -> Option<Hit> {
+    fn visit(
+        tree: &KdTree,
+        m: &TriangleMesh,
+        r: &crate::shape::WatertightRay,
+        ray: &Ray,
+        node: usize,
+        ta: f32,
+        tb: f32,
+    ) -> Option<Hit> {
+        let n = tree.nodes[node];
+        if n.is_leaf() {
+            let mut best: Option<Hit> = None;
+            for &i in tree.leaf_refs(&n) {
+                if let Some(h) = m.prim_intersect(i as usize, r, best.map_or(ray.t_max, |b| b.t)) {
+                    best = Some(h);
+                }
+            }
+            return best;
+        }
+        let k = n.axis();
+        let (below, above) = (node + 1, n.above());
+        let (near, far) = if ray.origin[k] < n.split() || (ray.origin[k] == n.split() && ray.dir[k] <= 0.0) {
+            (below, above)
+        } else {
+            (above, below)
+        };
+        let ts = (n.split() - ray.origin[k]) / ray.dir[k];
+        if !(ts > 0.0) || ts > tb {
+            visit(tree, m, r, ray, near, ta, tb)
+        } else if ts < ta {
+            visit(tree, m, r, ray, far, ta, tb)
+        } else {
+            visit(tree, m, r, ray, near, ta, ts).or_else(|| visit(tree, m, r, ray, far, ts, tb))
+        }
+    }
+    let r = m.prepare(ray)?;
+    let (ta, tb) = crate::SlabRay::new(ray).intersect(&tree.bounds, ray.t_min, ray.t_max)?;
+    visit(tree, m, &r, ray, 0, ta, tb)
+}
+
+#[test]
+fn a_hit_beyond_the_plane_does_not_end_the_search() {
+    // A: a long slanted triangle from x = −1 to x = 1, crossed by rays along +x at
+    // y ≈ 0, z ≈ 0 only at x ≈ 0.6. B: a small upright triangle at x = 0.3 in front
+    // of that crossing. Clutter filling x < −0.3 (away from the rays) makes the SAH
+    // cut in x between the clutter and B, so A (clipped into both children) is
+    // tested first, in the near child, and its hit lies beyond the plane: stopping
+    // there misses B. With the depth capped at 1 the near leaf is the whole near
+    // half, so the lecture's traversal surely stops too early; the default tree
+    // (which clips A away from the rays' cells) is checked as well.
+    let a = [Vec3::new(-1.0, -1.0, 1.0), Vec3::new(-1.0, 1.0, 1.0), Vec3::new(1.0, 0.0, -0.25)];
+    let b = [Vec3::new(0.29, -0.1, -0.1), Vec3::new(0.31, 0.1, -0.1), Vec3::new(0.3, 0.0, 0.1)];
+    let mut tris = vec![a, b];
+    let mut rng = Rng(5);
+    while tris.len() < 42 {
+        let c = Vec3::new(rng.f32(-1.0, -0.35), rng.f32(-1.0, 1.0), rng.f32(-0.25, 1.0));
+        if c.y.abs() < 0.15 && c.z.abs() < 0.15 {
+            continue; // off the rays
+        }
+        tris.push([c, c + Vec3::new(0.05, 0.0, 0.0), c + Vec3::new(0.0, 0.05, 0.02)]);
+    }
+    let m = mesh(&tris);
+    let brute = BruteForce::build(&m, &());
+    for (cfg, naive_must_fail) in
+        [(KdTreeConfig { max_depth: Some(1), ..Default::default() }, true), (KdTreeConfig::default(), false)]
+    {
+        let tree = KdTree::build(&m, &cfg);
+        if naive_must_fail {
+            let root = tree.nodes[0];
+            assert!(!root.is_leaf() && root.axis() == 0 && root.split() > -0.35 && root.split() <= 0.29, "{root:?}");
+        }
+        let (mut naive_wrong, mut checked) = (0, 0);
+        for _ in 0..400 {
+            let y = rng.f32(-0.03, 0.03);
+            let z = rng.f32(-0.03, 0.03);
+            // From outside the root box, from inside it, and with intervals that
+            // start or end inside cells (t in units of the direction: x = x_0 + t).
+            for (x0, t_min, t_max) in [
+                (-2.0, 0.0, f32::INFINITY),
+                (-0.5, 0.0, f32::INFINITY),
+                (0.1, 0.0, f32::INFINITY),
+                (-2.0, 1.9, f32::INFINITY),
+                (-2.0, 0.0, 2.35),
+                (-0.5, 0.75, 0.85),
+            ] {
+                let r = Ray::with_interval(Vec3::new(x0, y, z), Vec3::X, t_min, t_max);
+                let want = brute.intersect(&m, &r);
+                agree(&m, &tree, &r).unwrap();
+                checked += 1;
+                if lecture_traversal(&tree, &m, &r).map(|h| h.prim) != want.map(|h| h.prim) {
+                    naive_wrong += 1;
+                }
+            }
+        }
+        std::println!("max_depth {:?}: {checked} rays; the lecture's traversal got {naive_wrong} wrong", cfg.max_depth);
+        if naive_must_fail {
+            assert!(naive_wrong > 100, "the scene must put A's hit beyond a plane B lies before ({naive_wrong})");
+        }
+    }
+}
