@@ -15,7 +15,7 @@
 //! let tree = KdTree::build(&mesh, &KdTreeConfig::default());
 //! let hit = tree.intersect(&mesh, &Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z)).unwrap();
 //! assert!((hit.t - 4.0).abs() < 0.05); // the facets lie just inside the unit sphere
-//! assert!(<KdTree as Accel<_>>::stats(&tree).depth <= KdTreeConfig::default().depth_cap(mesh.triangle_count()));
+//! assert!(<KdTree as Accel<lancer::TriangleMesh>>::stats(&tree).depth <= KdTreeConfig::default().depth_cap(mesh.triangle_count()));
 //! ```
 
 mod build;
