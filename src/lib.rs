@@ -34,6 +34,7 @@ pub mod numeric;
 pub mod optics;
 pub mod procedural;
 pub mod reference;
+pub mod render;
 pub mod scene;
 pub mod variants;
 
