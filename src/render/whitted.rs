@@ -305,15 +305,15 @@ impl<'w> Whitted<'w> {
         } else {
             ctx.stats.skipped_reflection_none += 1;
         }
-        if let Some(t) = transmitted.filter(|_| kt != Vec3::ZERO) {
-            if self.admit(weight * kt, depth, ctx.stats) {
-                let beyond = beyond.unwrap_or_else(|| {
-                    ctx.stats.media_overflow += 1;
-                    *media
-                });
-                let next = spawn_ray(p, error, ng, t);
-                color += kt * self.radiance(&next, RayKind::Refraction, depth + 1, weight * kt, &beyond, ctx);
-            }
+        if let Some(t) = transmitted.filter(|_| kt != Vec3::ZERO)
+            && self.admit(weight * kt, depth, ctx.stats)
+        {
+            let beyond = beyond.unwrap_or_else(|| {
+                ctx.stats.media_overflow += 1;
+                *media
+            });
+            let next = spawn_ray(p, error, ng, t);
+            color += kt * self.radiance(&next, RayKind::Refraction, depth + 1, weight * kt, &beyond, ctx);
         }
         color
     }
