@@ -24,12 +24,25 @@ pub const MAX_NESTED_MEDIA: usize = 8;
 /// assert_eq!((n1, n2), (1.33, 1.5));
 /// assert_eq!(back.unwrap(), in_glass.unwrap());
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct MediumStack {
     objects: [u32; MAX_NESTED_MEDIA],
     iors: [f32; MAX_NESTED_MEDIA],
     len: u8,
     ambient: f32,
+}
+
+/// Equal when the same media enclose the ray in the same order above the same
+/// ambient medium (the slots beyond the top are not compared: they keep whatever
+/// was popped).
+impl PartialEq for MediumStack {
+    fn eq(&self, o: &MediumStack) -> bool {
+        let n = self.len as usize;
+        self.len == o.len
+            && self.ambient == o.ambient
+            && self.objects[..n] == o.objects[..n]
+            && self.iors[..n] == o.iors[..n]
+    }
 }
 
 impl MediumStack {

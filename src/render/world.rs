@@ -63,8 +63,8 @@ impl CameraSpec {
         let (nx, ny) = self.resolution();
         match (width, height) {
             (Some(w), Some(h)) => (w, h),
-            (Some(w), None) => (w, ((w as f64 * ny as f64 / nx as f64).round() as u32).max(1)),
-            (None, Some(h)) => (((h as f64 * nx as f64 / ny as f64).round() as u32).max(1), h),
+            (Some(w), None) => (w, (libm::round(w as f64 * ny as f64 / nx as f64) as u32).max(1)),
+            (None, Some(h)) => ((libm::round(h as f64 * nx as f64 / ny as f64) as u32).max(1), h),
             (None, None) => (nx, ny),
         }
     }
