@@ -1,6 +1,8 @@
 //! "No allocation per ray": a counting global allocator (this test binary only)
-//! sees zero allocations while the Whitted integrator renders pixels of a scene
-//! with every kind of material and light, nested dielectrics and a mesh.
+//! sees zero allocations on the rendering thread while the Whitted integrator
+//! renders pixels of a scene with every kind of material and light, nested
+//! dielectrics and a mesh. Only that thread counts: the test harness's own threads
+//! allocate when they please (counting them made the test flaky).
 
 use lancer::accel::AccelKind;
 use lancer::glam::Vec3;
@@ -8,21 +10,33 @@ use lancer::render::{AreaSampling, CameraSpec, Light, Material, RayStats, Whitte
 use lancer::scene::Geometry;
 use lancer::{Camera, Plane, Sphere, procedural::icosphere};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // A const initialiser: reading it never allocates (safe inside the allocator).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -56,11 +70,13 @@ fn rendering_pixels_allocates_nothing() {
     let mut stats = RayStats::default();
     let mut sum = Vec3::ZERO;
     let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
     for j in 0..cam.ny {
         for i in 0..cam.nx {
             sum += whitted.pixel(&cam, i, j, &mut stats);
         }
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert_eq!(after - before, 0, "allocations while rendering {} rays", stats.traced());
     assert!(sum.is_finite() && sum.max_element() > 0.0);
