@@ -36,6 +36,8 @@ pub mod procedural;
 pub mod reference;
 pub mod render;
 pub mod scene;
+#[cfg(feature = "testkit")]
+pub mod testkit;
 pub mod variants;
 
 mod aabb;

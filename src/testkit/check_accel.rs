@@ -1,0 +1,128 @@
+//! [`check_accel_against_brute`]: an acceleration structure must answer exactly as
+//! brute force over the same primitive tests (lifted from lancer's
+//! `tests/accel_differential.rs`).
+
+use super::report::{Report, Tally};
+use crate::accel::{Accel, BruteForce, Primitives};
+use crate::{Hit, Ray};
+use glam::Vec3;
+use std::format;
+use std::vec::Vec;
+
+/// Checks the user's structure `A` over `prims` on `rays` ([`check_intersector_against_brute`]
+/// with its `intersect` and `occluded`).
+///
+/// ```
+/// use lancer::accel::{Accel, AccelKind, AnyAccel};
+/// use lancer::procedural::triangle_soup;
+/// use lancer::testkit::{Rng, check_accel_against_brute};
+/// use lancer::{Ray, glam::Vec3};
+/// let soup = triangle_soup(500, 0.01, 0.2, 3);
+/// let bvh = AnyAccel::build(&soup, &AccelKind::Bvh);
+/// let mut rng = Rng(9);
+/// let rays: Vec<Ray> = (0..500).map(|_| Ray::new(rng.in_cube(2.0), rng.unit().as_vec3())).collect();
+/// check_accel_against_brute(&soup, &bvh, &rays).assert_passed();
+/// ```
+pub fn check_accel_against_brute<P: Primitives, A: Accel<P>>(prims: &P, accel: &A, rays: &[Ray]) -> Report {
+    check_intersector_against_brute(
+        prims,
+        |r| accel.intersect(prims, r),
+        Some(|r: &Ray| accel.occluded(prims, r)),
+        rays,
+    )
+}
+
+/// Checks any closest-hit routine over `prims` (and, if given, its occlusion query)
+/// against [`BruteForce`] over the same primitive tests, so the answers must be the
+/// same bit for bit except for ties. Failures by kind:
+/// - `"missed hit"` / `"extra hit"`: hit/miss differs (severity ∞);
+/// - `"wrong hit"`: another t, and not a tie: a tie is another primitive, itself hit
+///   at the reported t, beyond brute force's t by at most 16·u·R/(|d| cos θ) (the
+///   watertight test's t error bound, R the farthest vertex from the origin) —
+///   coplanar or identical primitives round their t differently, and a node whose
+///   entry t rounds one ulp past the best hit is rightly culled. Severity: the t
+///   difference in units of that tolerance (negative differences too: a closer hit
+///   than brute force's means the structure reported a t its primitive does not
+///   give);
+/// - `"occluded disagrees"`: `occluded` ≠ "brute force has a hit" (severity ∞).
+pub fn check_intersector_against_brute<P, F, G>(prims: &P, intersect: F, occluded: Option<G>, rays: &[Ray]) -> Report
+where
+    P: Primitives,
+    F: Fn(&Ray) -> Option<Hit>,
+    G: Fn(&Ray) -> bool,
+{
+    let brute = BruteForce::build(prims, &());
+    let mut tally = Tally::new("check_accel_against_brute");
+    for (k, ray) in rays.iter().enumerate() {
+        let want = brute.intersect(prims, ray);
+        let got = intersect(ray);
+        let detail = || format!("ray {k}: returned {got:?}, brute force {want:?}");
+        match (want, got) {
+            (None, None) => {}
+            (Some(w), Some(g)) => {
+                let same = w.t.to_bits() == g.t.to_bits() && w.prim == g.prim;
+                let tol = tie_tolerance(prims, ray, &w, &g);
+                let tie = g.t >= w.t && g.t - w.t <= tol && is_hit_at(prims, ray, g);
+                if !same && !tie {
+                    tally.fail("wrong hit", ((g.t - w.t).abs() / tol) as f64, Some(*ray), detail);
+                    continue;
+                }
+            }
+            (None, Some(_)) => {
+                tally.fail("extra hit", f64::INFINITY, Some(*ray), detail);
+                continue;
+            }
+            (Some(_), None) => {
+                tally.fail("missed hit", f64::INFINITY, Some(*ray), detail);
+                continue;
+            }
+        }
+        if let Some(occ) = &occluded
+            && occ(ray) != want.is_some()
+        {
+            tally.fail("occluded disagrees", f64::INFINITY, Some(*ray), || {
+                format!("ray {k}: occluded {} but brute force {want:?}", want.is_none())
+            });
+            continue;
+        }
+        tally.pass();
+    }
+    tally.finish()
+}
+
+/// How far a tie's t may lie beyond brute force's: 16·u·R/(|d| cos θ) for the
+/// worse of the two primitives (R: farthest vertex or box corner from the origin).
+fn tie_tolerance<P: Primitives>(prims: &P, ray: &Ray, a: &Hit, b: &Hit) -> f32 {
+    let reach = |h: &Hit| -> (f32, f32) {
+        let corners: Vec<Vec3> = match prims.polygon(h.prim as usize) {
+            Some(v) => v.to_vec(),
+            None => {
+                let bb = prims.prim_bounds(h.prim as usize);
+                (0..8)
+                    .map(|k| {
+                        Vec3::new(
+                            if k & 1 == 0 { bb.min.x } else { bb.max.x },
+                            if k & 2 == 0 { bb.min.y } else { bb.max.y },
+                            if k & 4 == 0 { bb.min.z } else { bb.max.z },
+                        )
+                    })
+                    .collect()
+            }
+        };
+        let r = corners.iter().map(|c| (*c - ray.origin).length()).fold(0.0, f32::max);
+        let cos = if h.normal == Vec3::ZERO { 1.0 } else { h.normal.dot(ray.dir.normalize()).abs() };
+        (r, cos.max(1e-3))
+    };
+    let ((ra, ca), (rb, cb)) = (reach(a), reach(b));
+    16.0 * f32::EPSILON * 0.5 * (ra / ca).max(rb / cb) / ray.dir.length()
+}
+
+/// Whether `hit` is a real hit of its primitive at its t.
+fn is_hit_at<P: Primitives>(prims: &P, ray: &Ray, hit: Hit) -> bool {
+    let Some(prep) = prims.prepare(ray) else { return false };
+    (0..prims.len()).any(|i| {
+        prims
+            .prim_intersect(i, &prep, f32::INFINITY)
+            .is_some_and(|h| h.prim == hit.prim && h.t.to_bits() == hit.t.to_bits())
+    })
+}
