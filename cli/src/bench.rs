@@ -137,7 +137,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     if args.json {
         for c in &cells {
-            println!("{}", json(c));
+            println!("{}", json(c, vs_embree(&cells, c)));
         }
     } else {
         print!("{}", table(&cells, false));
@@ -271,9 +271,17 @@ fn opt(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.1}"))
 }
 
+/// Mrays/s relative to Embree robust (`embree`) on the same mesh and rays, when
+/// the run includes it: the ratio the performance goals are stated in.
+fn vs_embree(cells: &[Cell], c: &Cell) -> Option<f64> {
+    let e = cells.iter().find(|e| e.accel == "embree" && e.mesh == c.mesh && e.kind == c.kind)?;
+    (e.mrays_per_s > 0.0).then(|| c.mrays_per_s / e.mrays_per_s)
+}
+
 fn table(cells: &[Cell], markdown: bool) -> String {
-    let header = ["mesh", "tris", "accel", "rays", "build ms", "MiB", "Mrays/s", "visits/ray", "tests/ray", "hits"];
-    let rows: Vec<[String; 10]> = cells
+    let header =
+        ["mesh", "tris", "accel", "rays", "build ms", "MiB", "Mrays/s", "vs embree", "visits/ray", "tests/ray", "hits"];
+    let rows: Vec<[String; 11]> = cells
         .iter()
         .map(|c| {
             [
@@ -284,6 +292,7 @@ fn table(cells: &[Cell], markdown: bool) -> String {
                 format!("{:.1}", c.build_ms),
                 c.mib.map_or("-".into(), |m| format!("{m:.2}")),
                 format!("{:.3}", c.mrays_per_s),
+                vs_embree(cells, c).map_or("-".into(), |r| format!("{r:.2}×")),
                 opt(c.visits_per_ray),
                 opt(c.tests_per_ray),
                 c.hits.to_string(),
@@ -313,10 +322,10 @@ fn table(cells: &[Cell], markdown: bool) -> String {
     out
 }
 
-fn json(c: &Cell) -> String {
+fn json(c: &Cell, vs_embree: Option<f64>) -> String {
     serde_json::json!({
         "mesh": c.mesh, "triangles": c.triangles, "accel": c.accel, "rays": kind_name(c.kind),
-        "build_ms": c.build_ms, "mib": c.mib, "mrays_per_s": c.mrays_per_s, "hits": c.hits,
+        "build_ms": c.build_ms, "mib": c.mib, "mrays_per_s": c.mrays_per_s, "vs_embree": vs_embree, "hits": c.hits,
         "node_visits_per_ray": c.visits_per_ray, "prim_tests_per_ray": c.tests_per_ray,
     })
     .to_string()
