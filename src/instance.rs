@@ -102,6 +102,25 @@ impl<S: Shape> Shape for Instance<S> {
         }
     }
 
+    /// The object's bound at the object-space point, plus the rounding of
+    /// mapping p there (γ(4)·(‖L⁻¹‖·|p| + |t⁻¹|), L⁻¹, t⁻¹ the inverse's linear
+    /// part and translation), brought back by ‖L‖ (Frobenius norms, ≥ the
+    /// largest stretch), widened by 8κu for the inverse's own rounding.
+    fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
+        let inv = self.transform.inverse_matrix();
+        let fwd = self.transform.matrix();
+        let frob = |m: &glam::Mat3A| {
+            (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()) as f64
+        };
+        let (n_inv, n_fwd) = (crate::float::sqrt_f64(frob(&inv.matrix3)), crate::float::sqrt_f64(frob(&fwd.matrix3)));
+        let po = inv.transform_point3(p);
+        let e_map = crate::numeric::gamma(4) as f64
+            * (n_inv * p.as_dvec3().length() + Vec3::from(inv.translation).as_dvec3().length());
+        let e_obj = self.shape.spawn_error(po, hit)? as f64;
+        let kappa = n_inv * n_fwd;
+        crate::shape::bound_f32(n_fwd * (e_obj + e_map) * (1.0 + 8.0 * kappa * crate::numeric::UNIT_ROUNDOFF as f64))
+    }
+
     fn shading_normal(&self, hit: &Hit) -> Vec3 {
         let mut local = *hit;
         local.normal = self.transform.normal_to_object(hit.normal);

@@ -47,6 +47,7 @@ mod hit;
 mod instance;
 mod ray;
 mod shape;
+mod spawn;
 mod transform;
 
 pub use aabb::{Aabb, SlabRay};
@@ -60,4 +61,5 @@ pub use shape::{
     Polygon, PolygonError, Quadric, QuarticSolver, Shape, Sheets, Sphere, Torus, TorusQuartic, Triangle, TriangleMesh,
     WatertightRay, normal_from_gradient,
 };
+pub use spawn::{SurfacePoint, offset_ray_origin};
 pub use transform::Transform;

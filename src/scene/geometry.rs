@@ -98,4 +98,12 @@ impl Shape for Geometry {
     fn primitive_count(&self) -> u32 {
         dispatch!(self, s => s.primitive_count())
     }
+
+    fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
+        match self {
+            // The accelerated mesh's triangles state the bound.
+            Geometry::Mesh(m) => m.primitives().spawn_error(p, hit),
+            g => dispatch!(g, s => s.spawn_error(p, hit)),
+        }
+    }
 }

@@ -179,6 +179,11 @@ impl Shape for Scene {
         self.objects.iter().any(|o| o.occluded(ray))
     }
 
+    fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
+        let (k, local) = self.locate(hit.prim)?;
+        self.objects[k].spawn_error(p, &Hit { prim: local, ..*hit })
+    }
+
     fn shading_normal(&self, hit: &Hit) -> Vec3 {
         match self.locate(hit.prim) {
             Some((k, local)) => self.objects[k].shading_normal(&Hit { prim: local, ..*hit }),

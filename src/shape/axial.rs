@@ -192,6 +192,27 @@ impl Axial {
 
     /// F in q at a q-space point, f32.
     #[inline]
+    /// [`crate::Shape::spawn_error`]: p's distance from the side (a posteriori,
+    /// from F) or from its cap plane (f64), plus the stated band
+    /// 8u·(|p − c| + L) (c the point rays are shifted toward, L ≤ 2/s).
+    pub fn spawn_error(&self, p: Vec3, prim: u32) -> Option<f32> {
+        let s = self.s as f64;
+        let q = p * self.s;
+        let dist_q = if prim == SIDE {
+            let g = self.gradient_q(q).as_dvec3().length();
+            2.0 * (self.value_q(q).abs() as f64 + self.value_error_q(q) as f64) / g
+        } else {
+            let y = if prim == CAP_MIN { self.y_min } else { self.y_max };
+            (q.y as f64 - y as f64).abs()
+        };
+        let mut rel = q.as_dvec3() - self.center.as_dvec3();
+        if self.xz_shift {
+            rel.y = 0.0;
+        }
+        let band_q = 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (rel.length() + 2.0);
+        super::bound_f32((dist_q + band_q) / s)
+    }
+
     pub fn value_q(&self, q: Vec3) -> f32 {
         q.x * q.x + q.z * q.z - (self.alpha * q.y * q.y + self.beta * q.y + self.gamma)
     }
@@ -377,6 +398,10 @@ macro_rules! axial_shape {
 
             fn primitive_count(&self) -> u32 {
                 self.kernel.primitive_count()
+            }
+
+            fn spawn_error(&self, p: glam::Vec3, hit: &$crate::Hit) -> Option<f32> {
+                self.kernel.spawn_error(p, hit.prim)
             }
         }
 

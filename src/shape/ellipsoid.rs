@@ -121,6 +121,13 @@ impl Ellipsoid {
 }
 
 impl Shape for Ellipsoid {
+    /// The a posteriori distance of p plus the stated band 8u·(|p| + L).
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        let band =
+            8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (p.as_dvec3().length() + self.axes.max_element() as f64);
+        super::implicit_spawn_error(self, p, band)
+    }
+
     fn bounds(&self) -> Aabb {
         // As the sphere's box: 16u of the size beyond the axes.
         let pad = self.axes * (1.0 + 16.0 * f32::EPSILON);

@@ -166,6 +166,13 @@ impl TriangleMesh {
 }
 
 impl Shape for TriangleMesh {
+    fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
+        if hit.prim as usize >= self.triangle_count() {
+            return None;
+        }
+        super::triangle::triangle_spawn_error(self.triangle(hit.prim as usize), p)
+    }
+
     fn bounds(&self) -> Aabb {
         self.bounds
     }

@@ -77,6 +77,33 @@ pub trait Shape {
     fn primitive_count(&self) -> u32 {
         1
     }
+
+    /// How far a secondary ray leaving `hit` from `p` (the hit point as
+    /// computed, `ray.at(hit.t)`) must start from `p` not to re-hit this
+    /// surface: a bound on p's distance from the surface plus the error band
+    /// of this shape's own intersection for a ray starting there. `None` if the
+    /// shape states none ([`crate::SurfacePoint`] then falls back to a
+    /// conservative bound). See [`crate::spawn`](crate::SurfacePoint).
+    fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
+        let _ = (p, hit);
+        None
+    }
+}
+
+/// The error bound of a float result e computed in f64, rounded up to f32 (with
+/// a relative margin for the f64 arithmetic that produced it); `None` if not
+/// finite.
+#[inline]
+pub(crate) fn bound_f32(e: f64) -> Option<f32> {
+    let e = (e * (1.0 + 1e-9)) as f32;
+    e.is_finite().then(|| e.next_up())
+}
+
+/// [`Shape::spawn_error`] of an implicit surface: its a posteriori distance
+/// bound at p ([`Implicit::distance_bound`]) plus the intersection's band.
+#[inline]
+pub(crate) fn implicit_spawn_error<S: Implicit + ?Sized>(s: &S, p: Vec3, band: f64) -> Option<f32> {
+    bound_f32(s.distance_bound(p) as f64 + band)
 }
 
 macro_rules! forward_shape {
@@ -92,6 +119,8 @@ macro_rules! forward_shape {
             fn shading_normal(&self, hit: &Hit) -> Vec3 { (**self).shading_normal(hit) }
             #[inline]
             fn primitive_count(&self) -> u32 { (**self).primitive_count() }
+            #[inline]
+            fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> { (**self).spawn_error(p, hit) }
         }
     )*};
 }

@@ -280,6 +280,15 @@ fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
 }
 
 impl Shape for Quadric {
+    /// The a posteriori distance of p plus the stated band 8u·(|p − m| + L),
+    /// L ≤ 2/s (s brings the size into [1, 2)).
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        let s = self.s as f64;
+        let rel = (p.as_dvec3() * s - self.center.as_dvec3()).length();
+        let band = 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (rel + 2.0) / s;
+        super::implicit_spawn_error(self, p, band)
+    }
+
     fn bounds(&self) -> Aabb {
         self.bounds
     }

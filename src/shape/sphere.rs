@@ -105,6 +105,14 @@ fn pow2_recip(x: f32) -> f32 {
 }
 
 impl Shape for Sphere {
+    /// ||p − c| − r| in f64 plus the kernel's band for a ray from p,
+    /// 8u·(|p − c| + r).
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        let l = (p.as_dvec3() - self.center.as_dvec3()).length();
+        let r = self.radius as f64;
+        super::bound_f32((l - r).abs() + 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (l + r))
+    }
+
     fn bounds(&self) -> Aabb {
         // The hit-point bound above for origins within 3r of the centre
         // (8u·(3r + r) = 32u·r), plus 32u·|c| for rounding the point's coordinates.

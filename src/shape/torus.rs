@@ -423,6 +423,13 @@ impl Torus {
 }
 
 impl Shape for Torus {
+    /// The a posteriori distance of p plus the stated band 24·u·(R + r) (the
+    /// t-rounding term of the bound is zero for the root at the origin).
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        let band = 24.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (self.major as f64 + self.minor as f64);
+        super::implicit_spawn_error(self, p, band)
+    }
+
     fn bounds(&self) -> Aabb {
         let (big, small) = (self.major, self.minor);
         let pad = 16.0 * f32::EPSILON * (big + small);

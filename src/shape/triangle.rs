@@ -156,7 +156,29 @@ impl Triangle {
     }
 }
 
+/// [`Shape::spawn_error`] of a triangle: p's f64 distance to its plane, plus
+/// the watertight test's band for a ray from p, γ(16)·max|vᵢ − p| (the
+/// translated, sheared vertices carry a few roundings of their size) and
+/// γ(2)·|p| (the translation itself).
+pub(crate) fn triangle_spawn_error(v: [Vec3; 3], p: Vec3) -> Option<f32> {
+    let [a, b, c] = v.map(|x| x.as_dvec3());
+    let q = p.as_dvec3();
+    let n = (b - a).cross(c - a);
+    let len = n.length();
+    if !(len > 0.0) || !len.is_finite() {
+        return None;
+    }
+    let dist = ((q - a).dot(n) / len).abs();
+    let reach = (a - q).length().max((b - q).length()).max((c - q).length());
+    let band = crate::numeric::gamma(16) as f64 * reach + crate::numeric::gamma(2) as f64 * q.abs().max_element();
+    super::bound_f32(dist + band)
+}
+
 impl Shape for Triangle {
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        triangle_spawn_error(self.v, p)
+    }
+
     fn bounds(&self) -> Aabb {
         Aabb::from_points(self.v)
     }
