@@ -1,7 +1,9 @@
 //! Criterion benchmarks of every intersection routine and variant that
 //! `lancer accuracy` compares (the kernel's own form of each is the last):
 //! ns per call on fixed batches (half hits, half misses), to set beside the
-//! harness's error figures. Compare ratios within one run.
+//! harness's error figures. The kernel's shapes are timed by their any-hit
+//! query (the first root, as the harness times them) and, as `…-hit`, by the
+//! closest hit with its normal and surface parameters. Compare ratios within one run.
 //!
 //!     cargo bench --bench accuracy
 //!
@@ -13,12 +15,18 @@ use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterio
 use lancer::glam::{DVec3, Vec3};
 use lancer::numeric::solve_quadratic;
 use lancer::variants::quadratic::{discriminant_kahan, discriminant_one_fma, discriminant_plain, textbook};
+use lancer::variants::quadric::{
+    coefficient_qform_roots as quadric_qform_roots, ellipsoid_coefficients, textbook_roots as quadric_textbook_roots,
+};
 use lancer::variants::sphere::{
     coefficient_qform_roots, f64_offset_roots, first_in_interval, perpendicular_textbook_roots, textbook_roots,
 };
 use lancer::variants::triangle::{EdgeRule, moller_trumbore, moller_trumbore_fma};
-use lancer::variants::{DiscriminantVariant, MUL_ADD_BACKEND, QuadraticVariant, SphereVariant, TriangleVariant};
-use lancer::{Ray, Sphere, WatertightRay};
+use lancer::variants::{
+    DiscriminantVariant, MUL_ADD_BACKEND, QuadraticVariant, QuadricVariant, SphereVariant, TextbookQuadric,
+    TriangleVariant,
+};
+use lancer::{Ellipsoid, Instance, Quadric, Ray, Shape, Sphere, Transform, WatertightRay};
 use std::hint::black_box;
 
 const N: usize = 1024;
@@ -130,6 +138,31 @@ fn bench_all(c: &mut Criterion) {
             SphereVariant::Kernel => run(&mut g, v.name(), &pairs, |(s, r)| first_in_interval(s.roots(r), r)),
         }
     }
+    g.finish();
+
+    // The same rays at an ellipsoid of semi-axes (1, 0.6, 1.4) about the sphere's
+    // centre, in the three representations `lancer accuracy` compares.
+    let axes = Vec3::new(1.0, 0.6, 1.4);
+    let k = ellipsoid_coefficients(sphere.center, axes);
+    let textbook_q = TextbookQuadric::new(k.map(|x| x as f32));
+    let general = Quadric::new(k, None).unwrap();
+    let ellipsoid = Instance::new(Ellipsoid::new(axes).unwrap(), Transform::translate(sphere.center).unwrap());
+    let mut g = c.benchmark_group("quadric");
+    g.throughput(Throughput::Elements(N as u64));
+    for v in QuadricVariant::ALL {
+        match v {
+            QuadricVariant::Textbook => {
+                run(&mut g, v.name(), &rays, |r| first_in_interval(quadric_textbook_roots(&textbook_q, r), r))
+            }
+            QuadricVariant::CoefficientQform => {
+                run(&mut g, v.name(), &rays, |r| first_in_interval(quadric_qform_roots(&textbook_q, r), r))
+            }
+        }
+    }
+    run(&mut g, "kernel-quadric", &rays, |r| general.occluded(r));
+    run(&mut g, "kernel-ellipsoid", &rays, |r| ellipsoid.occluded(r));
+    run(&mut g, "kernel-quadric-hit", &rays, |r| general.intersect(r));
+    run(&mut g, "kernel-ellipsoid-hit", &rays, |r| ellipsoid.intersect(r));
     g.finish();
 
     let coefficients = quadratic_batch();

@@ -27,10 +27,12 @@
 //! overflow or underflow, i.e. magnitudes within ~10⁻⁷⁰..10⁷⁰, which every f32
 //! input satisfies except products of subnormals.
 
+mod ellipsoid;
 mod quadratic;
 mod sphere;
 mod triangle;
 
+pub use ellipsoid::ellipsoid;
 pub use quadratic::{QuadraticReference, discriminant, quadratic};
 pub use sphere::sphere;
 pub use triangle::{TriangleReference, triangle, triangle_patch};

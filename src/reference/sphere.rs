@@ -4,7 +4,7 @@
 use super::{Reference, U64};
 use crate::Ray;
 use crate::float::sqrt_f64;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// The reference closest hit of `ray` with the sphere (`center`, `radius`), from
 /// the f32 inputs.
@@ -33,13 +33,23 @@ pub fn sphere(center: Vec3, radius: f32, ray: &Ray) -> Reference {
     if !(ray.is_valid() && center.is_finite() && radius > 0.0 && radius.is_finite()) {
         return Reference::MISS;
     }
-    let (c, r) = (center.as_dvec3(), radius as f64);
-    let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
-    let f = o - c;
+    let f = ray.origin.as_dvec3() - center.as_dvec3();
+    sphere_f64(f, ray.dir.as_dvec3(), radius as f64, 0.0, ray.t_min as f64, ray.t_max as f64)
+}
+
+/// The sphere reference from the offset f = o − c and the direction d in f64,
+/// radius r, interval (t_min, t_max). The bounds of [`sphere`] take f within
+/// u₆₄|f| (one rounding of o − c) and d exact; `extra` is any further relative
+/// error of f and d, per component, in units of u₆₄ (the ellipsoid's map to its
+/// unit frame: 2). It widens the bounds to first order: l by 3·extra·u₆₄|f|
+/// (f moves by extra·u₆₄|f|, d's direction turns by ≤ 2·extra·u₆₄), h = f·d by
+/// 2·extra·u₆₄|f||d|, |f| and |d| by extra·u₆₄ relative — each constant below
+/// rounded up.
+pub(super) fn sphere_f64(f: DVec3, d: DVec3, r: f64, extra: f64, t_min: f64, t_max: f64) -> Reference {
     let f_len = f.length();
     let d_len = d.length();
     let l = f.cross(d).length() / d_len;
-    let l_err = 16.0 * U64 * f_len;
+    let l_err = (16.0 + 4.0 * extra) * U64 * f_len;
     let gap = r - l;
     if gap.abs() <= l_err {
         return Reference::TOO_CLOSE;
@@ -49,28 +59,28 @@ pub fn sphere(center: Vec3, radius: f32, ray: &Ray) -> Reference {
     }
     // h = f·d: the rounding of f and a three-term dot product.
     let h = f.dot(d);
-    let h_err = 4.0 * U64 * f_len * d_len;
+    let h_err = (4.0 + 3.0 * extra) * U64 * f_len * d_len;
     // s = √(r² − l²): d(gap·(r + l)) ≈ l_err·2r, halved by the square root.
     let s = sqrt_f64(gap * (r + l));
     let s_err = l_err * r / s + 2.0 * U64 * s;
     let sq = d_len * s; // √Δ / 1 with a = |d|²: Δ = a·s²
-    let sq_err = d_len * s_err + 3.0 * U64 * sq;
+    let sq_err = d_len * s_err + (3.0 + 2.0 * extra) * U64 * sq;
     // q = −(h + sign(h)·√Δ): same signs, no cancellation.
     let q = -(h + sq.copysign(h));
     let q_err = h_err + sq_err + U64 * q.abs();
-    // c₀ = |f|² − r² = (|f| − r)(|f| + r); |f| is within 4u₆₄|f|.
+    // c₀ = |f|² − r² = (|f| − r)(|f| + r); |f| is within (4 + extra)u₆₄|f|.
     let c0 = (f_len - r) * (f_len + r);
-    let c0_err = 8.0 * U64 * f_len * (f_len + r) + 3.0 * U64 * c0.abs();
+    let c0_err = (8.0 + 3.0 * extra) * U64 * f_len * (f_len + r) + 3.0 * U64 * c0.abs();
     let a = d_len * d_len;
     let t_a = c0 / q;
     let t_a_err = c0_err / q.abs() + t_a.abs() * (q_err / q.abs() + U64);
     let t_b = q / a;
-    let t_b_err = q_err / a + 4.0 * U64 * t_b.abs();
+    let t_b_err = q_err / a + (4.0 + 3.0 * extra) * U64 * t_b.abs();
     let mut roots = [(t_a, 2.0 * t_a_err), (t_b, 2.0 * t_b_err)];
     if roots[0].0 > roots[1].0 {
         roots.swap(0, 1);
     }
-    Reference::first_in_interval(&roots, ray.t_min as f64, ray.t_max as f64)
+    Reference::first_in_interval(&roots, t_min, t_max)
 }
 
 #[cfg(test)]

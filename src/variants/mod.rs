@@ -12,6 +12,7 @@
 //! | [`sphere`] | textbook, coefficient q-form, perpendicular + textbook roots, f64 offset (a candidate), kernel | how Δ, c₀ and the roots are formed |
 //! | [`quadratic`] | textbook, q-form (plain Δ), q-form (one-FMA Δ), kernel | Δ without/with FMA, roots with/without cancellation |
 //! | [`quadratic`] (discriminant alone) | plain, one FMA, Kahan | b² − 4ac with 0, 1, 2 fused operations |
+//! | [`quadric`] | textbook and coefficient q-form on ten world-origin f32 coefficients (the kernel's own: [`crate::Quadric`], [`crate::Ellipsoid`]) | where the coefficients are formed |
 //! | [`triangle`] | Möller–Trumbore edges excluded / included / FMA products, watertight | consistency at shared edges, product rounding |
 //! | torus: [`QuarticSolver`] (run by [`crate::Torus::intersect_with`]) | Ferrari, bracketed on the expanded quartic, bracketed with the factored F's signs (kernel) | closed form vs bracketed roots; whose rounding decides the signs |
 //!
@@ -23,11 +24,13 @@
 //! [`MUL_ADD_BACKEND`] says which one a build uses.
 
 pub mod quadratic;
+pub mod quadric;
 pub mod sphere;
 pub mod triangle;
 
 pub use crate::shape::QuarticSolver;
 pub use quadratic::{DiscriminantVariant, QuadraticVariant};
+pub use quadric::{QuadricVariant, TextbookQuadric};
 pub use sphere::SphereVariant;
 pub use triangle::{EdgeRule, TriangleVariant};
 

@@ -11,13 +11,15 @@
 //! table on the terminal, optionally Markdown (`--md`), CSV (`--csv`) and an SVG
 //! chart of time against error with the Pareto front (`--svg`).
 //!
-//! The routines: `sphere`, `quadratic` (the solver alone), `discriminant` (b² −
+//! The routines: `sphere`, `quadric` (an ellipsoid as ten textbook
+//! coefficients, the kernel's general quadric and its ellipsoid), `quadratic` (the solver alone), `discriminant` (b² −
 //! 4ac alone; its "t error" is Δ's error in ulps of the exact Δ), `triangle`.
 //! `--list` prints every routine's variants and distributions.
 
 mod dist;
 mod metrics;
 mod quadratic;
+mod quadric;
 mod report;
 mod rng;
 mod sphere;
@@ -62,6 +64,7 @@ pub trait Routine {
 pub fn routines() -> Vec<Box<dyn Routine>> {
     vec![
         Box::new(sphere::SphereRoutine),
+        Box::new(quadric::QuadricRoutine),
         Box::new(quadratic::QuadraticRoutine),
         Box::new(quadratic::DiscriminantRoutine),
         Box::new(triangle::TriangleRoutine),

@@ -245,14 +245,20 @@ fn find<'a>(rows: &'a [Row], routine: &str, dist: Dist) -> Vec<&'a Row> {
 /// The figures the issue asks for, from the rows that were run.
 pub fn figures(rows: &[Row]) -> String {
     let mut out = String::new();
-    let sphere = find(rows, "sphere", Dist::Distance(4));
-    if !sphere.is_empty() {
-        out += "- sphere false misses at D/r = 1e4 (goal: 0 for the stable form):";
-        for r in &sphere {
+    for (routine, what, margin) in [
+        ("sphere", "sphere false misses at D/r = 1e4 (goal: 0 for the stable form)", "2u·|o−c|"),
+        ("quadric", "ellipsoid-as-quadric false misses at D/r = 1e4", "4u·(|o−c| + a_max)"),
+    ] {
+        let found = find(rows, routine, Dist::Distance(4));
+        if found.is_empty() {
+            continue;
+        }
+        let _ = write!(out, "- {what}:");
+        for r in &found {
             let s = r.run.tally.summary();
             let _ = write!(
                 out,
-                " {} {} of {} ({}, {} beyond the kernel's 2u·|o−c| margin);",
+                " {} {} of {} ({}, {} beyond the kernel's {margin} margin);",
                 r.run.variant,
                 s.false_misses,
                 s.ref_hits,

@@ -48,9 +48,22 @@ pub fn dists() -> Vec<Dist> {
     v
 }
 
-/// Draws one sphere and ray of `dist` (f32), or `None` for a distribution that
-/// is not the sphere's.
-pub fn draw(dist: Dist, rng: &mut Rng) -> Option<(Sphere, Ray)> {
+/// A drawn case before rounding, in the sphere's frame: the scale r, the
+/// centre c, the origin's offset (o − c)/r and the direction d.
+pub struct UnitCase {
+    /// The radius (the scale), f64.
+    pub r: f64,
+    /// The centre, f64.
+    pub center: DVec3,
+    /// (o − c)/r.
+    pub offset: DVec3,
+    /// The direction (not unit).
+    pub dir: DVec3,
+}
+
+/// Draws one case of `dist` in the sphere's frame, or `None` for a
+/// distribution that is not the sphere's.
+pub fn draw_unit(dist: Dist, rng: &mut Rng) -> Option<UnitCase> {
     let scales = dist == Dist::Scales;
     let r = if scales { rng.log_uniform(-4.0, 4.0) } else { 1.0 };
     let offset = if scales { rng.log_uniform(-1.0, 3.0) } else { rng.log_uniform(-1.0, 1.0) };
@@ -71,16 +84,22 @@ pub fn draw(dist: Dist, rng: &mut Rng) -> Option<(Sphere, Ray)> {
         Dist::Scales => (near(rng), 1.25 * rng.unit_f64().sqrt()),
         _ => return None,
     };
-    let r32 = r as f32;
-    let c = (rng.unit_vector() * r * offset).as_vec3();
-    let (c64, r64) = (c.as_dvec3(), r32 as f64);
+    let center = rng.unit_vector() * r * offset;
     let w = rng.unit_vector();
     let e = rng.perpendicular(w);
-    let o = c64 + w * rho * r64;
     let sin_beta = (k / rho).min(1.0);
     let cos_beta = (1.0 - sin_beta * sin_beta).sqrt();
-    let d = (-w * cos_beta + e * sin_beta) * len;
-    Some((Sphere::new(c, r32)?, Ray::new(o.as_vec3(), d.as_vec3())))
+    let dir = (-w * cos_beta + e * sin_beta) * len;
+    Some(UnitCase { r, center, offset: w * rho, dir })
+}
+
+/// Draws one sphere and ray of `dist` (f32), or `None` for a distribution that
+/// is not the sphere's.
+pub fn draw(dist: Dist, rng: &mut Rng) -> Option<(Sphere, Ray)> {
+    let UnitCase { r, center, offset, dir } = draw_unit(dist, rng)?;
+    let (c, r32) = (center.as_vec3(), r as f32);
+    let o = c.as_dvec3() + offset * r32 as f64;
+    Some((Sphere::new(c, r32)?, Ray::new(o.as_vec3(), dir.as_vec3())))
 }
 
 /// `n` cases of `dist` with their references.
