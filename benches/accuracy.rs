@@ -26,7 +26,7 @@ use lancer::variants::{
     DiscriminantVariant, MUL_ADD_BACKEND, QuadraticVariant, QuadricVariant, SphereVariant, TextbookQuadric,
     TriangleVariant,
 };
-use lancer::{Ellipsoid, Instance, Quadric, Ray, Shape, Sphere, Transform, WatertightRay};
+use lancer::{Ellipsoid, Instance, Quadric, QuarticSolver, Ray, Shape, Sphere, Torus, Transform, WatertightRay};
 use std::hint::black_box;
 
 const N: usize = 1024;
@@ -104,6 +104,19 @@ fn triangle_batch() -> ([Vec3; 3], Vec<Ray>) {
     (tri, rays)
 }
 
+/// Rays from `distance`·R (R = 1, r = 0.4) toward points uniform in the torus's
+/// box: about 60% hits.
+fn torus_batch(distance: f64) -> Vec<Ray> {
+    let mut rng = Rng(4);
+    (0..N)
+        .map(|_| {
+            let o = rng.unit() * distance;
+            let target = DVec3::new(2.8 * rng.next() - 1.4, 0.8 * rng.next() - 0.4, 2.8 * rng.next() - 1.4);
+            Ray::new(o.as_vec3(), (target - o).as_vec3())
+        })
+        .collect()
+}
+
 /// Benchmarks `f` over `inputs` as `name` in `g` (one monomorphic loop per variant).
 fn run<T, R>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, inputs: &[T], f: impl Fn(&T) -> R) {
     g.bench_function(name, |b| {
@@ -164,6 +177,19 @@ fn bench_all(c: &mut Criterion) {
     run(&mut g, "kernel-quadric-hit", &rays, |r| general.intersect(r));
     run(&mut g, "kernel-ellipsoid-hit", &rays, |r| ellipsoid.intersect(r));
     g.finish();
+
+    // A torus (R = 1, r = 0.4) seen from 3R and from 100R, aimed at its box:
+    // each quartic solver through the same ray set-up.
+    let torus = Torus::new(1.0, 0.4).unwrap();
+    for (name, distance) in [("torus-3R", 3.0), ("torus-100R", 100.0)] {
+        let rays = torus_batch(distance);
+        let mut g = c.benchmark_group(name);
+        g.throughput(Throughput::Elements(N as u64));
+        for solver in QuarticSolver::ALL {
+            run(&mut g, solver.name(), &rays, |r| torus.intersect_with(r, solver));
+        }
+        g.finish();
+    }
 
     let coefficients = quadratic_batch();
     let mut g = c.benchmark_group("quadratic");

@@ -118,7 +118,17 @@ fn list_names_every_routine() {
     let out = lancer(&["accuracy", "--list"]);
     assert!(out.status.success());
     let s = String::from_utf8(out.stdout).unwrap();
-    for r in ["sphere:", "quadratic:", "discriminant:", "triangle:", "watertight", "edges"] {
+    for r in [
+        "sphere:",
+        "quadric:",
+        "quadratic:",
+        "discriminant:",
+        "triangle:",
+        "torus:",
+        "watertight",
+        "edges",
+        "camera-100R",
+    ] {
         assert!(s.contains(r), "{s}");
     }
 }

@@ -30,11 +30,13 @@
 mod ellipsoid;
 mod quadratic;
 mod sphere;
+mod torus;
 mod triangle;
 
 pub use ellipsoid::ellipsoid;
 pub use quadratic::{QuadraticReference, discriminant, quadratic};
 pub use sphere::sphere;
+pub use torus::torus;
 pub use triangle::{TriangleReference, triangle, triangle_patch};
 
 /// The f64 unit roundoff 2⁻⁵³.

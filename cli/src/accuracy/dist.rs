@@ -34,6 +34,9 @@ pub enum Dist {
     /// Rays aimed at the shared vertex of a closed fan of 5–8 triangles (offset 0
     /// or 10^U(−9, −3) of the size); a false miss is a leak.
     Vertices,
+    /// A camera at k times the torus's major radius R from its centre (the
+    /// issue's 3R and 100R), aimed at a point uniform in the torus's box.
+    Camera(u32),
 }
 
 /// The distance distributions, 10⁰ … 10⁵.
@@ -53,6 +56,8 @@ impl Dist {
             Dist::NearDouble,
             Dist::Edges,
             Dist::Vertices,
+            Dist::Camera(3),
+            Dist::Camera(100),
         ]);
         v
     }
@@ -75,6 +80,7 @@ impl Dist {
             Dist::NearDouble => "near-double".into(),
             Dist::Edges => "edges".into(),
             Dist::Vertices => "vertices".into(),
+            Dist::Camera(k) => format!("camera-{k}R"),
         }
     }
 
@@ -101,5 +107,6 @@ mod tests {
         }
         assert_eq!(Dist::Distance(4).name(), "dist-1e4");
         assert_eq!(Dist::from_name("dist-1e6"), None);
+        assert_eq!(Dist::from_name("camera-100R"), Some(Dist::Camera(100)));
     }
 }

@@ -13,7 +13,8 @@
 //!
 //! The routines: `sphere`, `quadric` (an ellipsoid as ten textbook
 //! coefficients, the kernel's general quadric and its ellipsoid), `quadratic` (the solver alone), `discriminant` (b² −
-//! 4ac alone; its "t error" is Δ's error in ulps of the exact Δ), `triangle`.
+//! 4ac alone; its "t error" is Δ's error in ulps of the exact Δ), `triangle`,
+//! `torus` (the three quartic solvers).
 //! `--list` prints every routine's variants and distributions.
 
 mod dist;
@@ -25,6 +26,7 @@ mod rng;
 mod sphere;
 mod svg;
 mod timing;
+mod torus;
 mod triangle;
 
 use crate::error::CliError;
@@ -68,6 +70,7 @@ pub fn routines() -> Vec<Box<dyn Routine>> {
         Box::new(quadratic::QuadraticRoutine),
         Box::new(quadratic::DiscriminantRoutine),
         Box::new(triangle::TriangleRoutine),
+        Box::new(torus::TorusRoutine),
     ]
 }
 

@@ -278,8 +278,55 @@ pub fn figures(rows: &[Row]) -> String {
         out.pop();
         out += "\n";
     }
-    if rows.iter().any(|r| r.routine == "sphere" || r.routine == "discriminant") {
-        out += "- torus false-miss rate and p99 error at 3R and 100R: not measured (no torus routine in this build)\n";
+    for k in [3, 100] {
+        let found = find(rows, "torus", Dist::Camera(k));
+        if found.is_empty() {
+            continue;
+        }
+        let _ = write!(out, "- torus, camera at {k}R (goals: false-miss rate ≤ 1e-5, p99 t error ≤ 32 ulp):");
+        for r in &found {
+            let s = r.run.tally.summary();
+            let _ = write!(
+                out,
+                " {} false misses {} of {} ({}), p99 {} / max {} ulp;",
+                r.run.variant,
+                s.false_misses,
+                s.ref_hits,
+                rate(s.false_miss_rate()),
+                num(s.t_p99),
+                num(s.t_max)
+            );
+        }
+        out.pop();
+        out += "\n";
+    }
+    let tri: Vec<Pooled> = pooled(rows).into_iter().filter(|p| p.routine == "triangle").collect();
+    if !tri.is_empty() {
+        let leaks = |variant: &str| {
+            let mut t = Tally::default();
+            for r in rows.iter().filter(|r| {
+                r.routine == "triangle" && r.run.variant == variant && matches!(r.dist, Dist::Edges | Dist::Vertices)
+            }) {
+                t.merge(&r.run.tally);
+            }
+            t.summary()
+        };
+        out += "- triangle, Möller–Trumbore vs watertight (leaks through shared edges and vertices; t p99 over all distributions):";
+        for p in &tri {
+            let l = leaks(p.variant);
+            let _ = write!(
+                out,
+                " {} leaks {} of {} ({}), t p99 {} ulp, {} ns;",
+                p.variant,
+                l.false_misses,
+                l.ref_hits,
+                rate(l.false_miss_rate()),
+                num(p.summary.t_p99),
+                num(p.ns)
+            );
+        }
+        out.pop();
+        out += "\n";
     }
     out
 }
