@@ -61,7 +61,7 @@ pub fn torus(center: Vec3, major: f32, minor: f32, ray: &Ray) -> Reference {
     // The chord of a sphere that contains the tube with room for the rounding
     // of this computation (≈ u₆₄·|o| in the point, far below 2⁻³⁰·(R + r)
     // for every |o| below 2²³·(R + r)).
-    let rb = (big + small) * (1.0 + 2f64.powi(-30)) + 64.0 * U64 * o.length();
+    let rb = (big + small) * (1.0 + 1.0 / (1u64 << 30) as f64) + 64.0 * U64 * o.length();
     let a = d_len * d_len;
     let h = o.dot(d);
     let l = o - d * (h / a);
