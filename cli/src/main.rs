@@ -5,11 +5,14 @@
 
 mod accuracy;
 mod bench;
+mod demo;
 #[cfg(feature = "embree")]
 mod embree;
 mod engine;
 mod error;
 mod raygen;
+mod render;
+mod soft_shadows;
 mod trace;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +35,12 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Measure every intersection routine and variant against f64 references: errors, false misses, ns/call.
     Accuracy(accuracy::AccuracyArgs),
+    /// Render a scene file with the Whitted tracer to an sRGB PNG (parallel tiles, rays/s by kind).
+    Render(render::RenderArgs),
+    /// Render the built-in demo scene to demo.png, then compare the accelerators on a built-in mesh.
+    Demo(demo::DemoArgs),
+    /// Soft-shadow benchmark: penumbra RMSE against time per area-light strategy and sample count.
+    SoftShadows(soft_shadows::SoftShadowArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +50,9 @@ fn main() -> ExitCode {
         Command::Gen(args) => raygen::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Accuracy(args) => accuracy::run(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Demo(args) => demo::run(&args),
+        Command::SoftShadows(args) => soft_shadows::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

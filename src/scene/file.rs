@@ -30,7 +30,8 @@
 //! 3×4 matrix, alone. Unknown keys are errors, reported with their line.
 //!
 //! Primitive ids follow the objects in file order, a mesh taking as many ids as it
-//! has triangles. Later sections (camera, lights, materials) join this file.
+//! has triangles. The renderer's sections (`camera`, `render`, `light`, `material`, and
+//! an object's `material`) are read by `scene::parse_world`; geometry readers skip them.
 
 use super::{Geometry, Scene};
 use crate::accel::AccelKind;
@@ -53,8 +54,38 @@ use toml::Spanned;
 #[serde(deny_unknown_fields)]
 struct SceneDesc {
     #[serde(default)]
-    object: Vec<Spanned<ObjectDesc>>,
+    object: Vec<Spanned<ObjectEntry>>,
+    // The renderer's sections, read by `scene::parse_world`; geometry readers skip them.
+    #[serde(default, rename = "camera")]
+    _camera: Option<serde::de::IgnoredAny>,
+    #[serde(default, rename = "render")]
+    _render: Option<serde::de::IgnoredAny>,
+    #[serde(default, rename = "light")]
+    _light: Option<serde::de::IgnoredAny>,
+    #[serde(default, rename = "material")]
+    _material: Option<serde::de::IgnoredAny>,
 }
+
+/// An object: its shape, and the renderer's material name.
+#[derive(Deserialize)]
+struct ObjectEntry {
+    material: Option<String>,
+    #[serde(flatten)]
+    shape: ObjectDesc,
+}
+
+/// What the renderer needs to know of each object beyond its geometry.
+pub(super) struct ObjectInfo {
+    /// The object's line in the file.
+    pub line: usize,
+    /// The material it names.
+    pub material: Option<String>,
+    /// The mesh file, for a mesh object.
+    pub mesh: Option<PathBuf>,
+}
+
+/// Reads a mesh file for the scene.
+pub(super) type MeshLoader<'a> = dyn FnMut(&Path) -> Result<crate::TriangleMesh, InputError> + 'a;
 
 type V3 = [f64; 3];
 
@@ -201,6 +232,20 @@ pub fn load_scene_or_mesh(path: &Path, accel: AccelKind) -> Result<Scene, InputE
 /// Parses scene-file text; `path` names the file in errors and anchors mesh paths.
 /// Meshes and the top level are accelerated by `accel`.
 pub fn parse_scene(text: &str, path: &Path, accel: AccelKind) -> Result<Scene, InputError> {
+    let (mut scene, _) = parse_objects(text, path, accel, &mut |p: &Path| load_obj(p))?;
+    scene.accelerate(accel);
+    Ok(scene)
+}
+
+/// The objects of a scene file (top level not accelerated) with what the renderer
+/// needs of each, meshes read by `load_mesh` (once per file) and accelerated by
+/// `accel`.
+pub(super) fn parse_objects(
+    text: &str,
+    path: &Path,
+    accel: AccelKind,
+    load_mesh: &mut MeshLoader<'_>,
+) -> Result<(Scene, Vec<ObjectInfo>), InputError> {
     let line_of = |offset: usize| text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1;
     let desc: SceneDesc = toml::from_str(text).map_err(|e| {
         let message = e.message().replace('\n', " ");
@@ -215,11 +260,18 @@ pub fn parse_scene(text: &str, path: &Path, accel: AccelKind) -> Result<Scene, I
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut meshes: HashMap<PathBuf, Geometry> = HashMap::new();
     let mut scene = Scene::new();
+    let mut infos = Vec::new();
     for object in desc.object {
         let line = line_of(object.span().start);
         let err = |m: String| InputError::at(path, line, m);
+        let ObjectEntry { material, shape } = object.into_inner();
+        let mesh = match &shape {
+            ObjectDesc::Mesh { file, .. } => Some(base.join(file)),
+            _ => None,
+        };
+        infos.push(ObjectInfo { line, material, mesh });
         let (geometry, transform) =
-            build_object(object.into_inner(), &base, accel, &mut meshes).map_err(|e| match e {
+            build_object(shape, &base, accel, &mut meshes, load_mesh).map_err(|e| match e {
                 BuildError::Message(m) => err(m),
                 BuildError::Input(e) => e,
             })?;
@@ -229,8 +281,7 @@ pub fn parse_scene(text: &str, path: &Path, accel: AccelKind) -> Result<Scene, I
         };
         scene.push(geometry);
     }
-    scene.accelerate(accel);
-    Ok(scene)
+    Ok((scene, infos))
 }
 
 /// The span of the first object that fails to read on its own. The objects
@@ -247,7 +298,12 @@ fn failing_object(text: &str) -> Option<core::ops::Range<usize>> {
     let raw: Raw = toml::from_str(text).ok()?;
     raw.object.into_iter().find_map(|o| {
         let span = o.span();
-        ObjectDesc::deserialize(o.into_inner()).err().map(|_| span)
+        let mut value = o.into_inner();
+        // The renderer's key is not the shape's.
+        if let Some(t) = value.as_table_mut() {
+            t.remove("material");
+        }
+        ObjectDesc::deserialize(value).err().map(|_| span)
     })
 }
 
@@ -321,6 +377,7 @@ fn build_object(
     base: &Path,
     accel: AccelKind,
     meshes: &mut HashMap<PathBuf, Geometry>,
+    load_mesh: &mut MeshLoader<'_>,
 ) -> Result<(Geometry, Option<Transform>), BuildError> {
     let (geometry, transform) = match desc {
         ObjectDesc::Sphere { center, radius, transform } => {
@@ -363,7 +420,7 @@ fn build_object(
             let mesh = match meshes.get(&mesh_path) {
                 Some(m) => m.clone(),
                 None => {
-                    let m = Geometry::mesh(load_obj(&mesh_path).map_err(BuildError::Input)?, accel);
+                    let m = Geometry::mesh(load_mesh(&mesh_path).map_err(BuildError::Input)?, accel);
                     meshes.insert(mesh_path, m.clone());
                     m
                 }

@@ -7,10 +7,14 @@
 #[cfg(feature = "scene")]
 mod file;
 mod geometry;
+#[cfg(feature = "scene")]
+mod world_file;
 
 #[cfg(feature = "scene")]
 pub use file::{load_scene, load_scene_or_mesh, parse_scene};
 pub use geometry::{AccelMesh, Geometry};
+#[cfg(feature = "scene")]
+pub use world_file::{load_world, parse_world};
 
 use crate::accel::{Accel, AccelKind, AccelStats, AnyAccel};
 use crate::{Aabb, Hit, Ray, Shape};
