@@ -164,7 +164,9 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     let r = render_tiles(&world, &camera, settings, args.threads, args.quiet)?;
     write_png(&r.image, &args.out)?;
     println!("lancer demo: the lecture's scene (mirror and glass spheres, a water ball inside the glass one, a torus,");
-    println!("a hyperboloid, a smooth torus-knot mesh, a star polygon; a point light and an area light with soft shadows)");
+    println!(
+        "a hyperboloid, a smooth torus-knot mesh, a star polygon; a point light and an area light with soft shadows)"
+    );
     println!("{}", summary(&r));
     println!("wrote {}", args.out.display());
     if !args.no_bench {

@@ -97,11 +97,9 @@ pub fn run(args: &SoftShadowArgs) -> Result<(), CliError> {
     let full = disk_irradiance(HEIGHT, RADIUS, 0.0);
     let mut rows = Vec::new();
     for n in [1u32, 2, 3, 4, 6, 8, 12, 16, 24, 32] {
-        for strategy in [
-            AreaSampling::Grid { n },
-            AreaSampling::Stratified { n },
-            AreaSampling::MonteCarlo { samples: n * n },
-        ] {
+        for strategy in
+            [AreaSampling::Grid { n }, AreaSampling::Stratified { n }, AreaSampling::MonteCarlo { samples: n * n }]
+        {
             let settings = lancer::render::RenderSettings { area: strategy, ..Default::default() };
             let w = Whitted::with_settings(&world, settings);
             let mut best = f64::INFINITY;
@@ -135,7 +133,12 @@ pub fn run(args: &SoftShadowArgs) -> Result<(), CliError> {
     std::fs::write(&svg_path, svg(&rows)).map_err(|e| CliError::file(&svg_path, e))?;
     let png_path = args.out_dir.join("soft_shadow_bands.png");
     write_png(&bands(&world)?, &png_path)?;
-    println!("wrote {}, {} and {}", args.out_dir.join("soft_shadows.md").display(), svg_path.display(), png_path.display());
+    println!(
+        "wrote {}, {} and {}",
+        args.out_dir.join("soft_shadows.md").display(),
+        svg_path.display(),
+        png_path.display()
+    );
     Ok(())
 }
 
@@ -164,10 +167,11 @@ fn svg(rows: &[Row]) -> String {
     let (w, h, m) = (640.0, 420.0, 60.0);
     let lx = |t: f64| t.log10();
     let ly = |e: f64| e.max(1e-7).log10();
-    let (x0, x1) = rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
-        (a.min(lx(r.ns_per_point)), b.max(lx(r.ns_per_point)))
-    });
-    let (y0, y1) = rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(ly(r.rmse)), b.max(ly(r.rmse))));
+    let (x0, x1) = rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(lx(r.ns_per_point)), b.max(lx(r.ns_per_point))));
+    let (y0, y1) =
+        rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(ly(r.rmse)), b.max(ly(r.rmse))));
     let (x0, x1, y0, y1) = (x0.floor(), x1.ceil(), y0.floor(), y1.ceil());
     let px = |t: f64| m + (lx(t) - x0) / (x1 - x0).max(1e-9) * (w - 2.0 * m);
     let py = |e: f64| h - m - (ly(e) - y0) / (y1 - y0).max(1e-9) * (h - 2.0 * m);
@@ -205,13 +209,19 @@ fn svg(rows: &[Row]) -> String {
         h / 2.0,
         h / 2.0
     );
-    for (k, (name, colour)) in [("grid", "#d62728"), ("stratified", "#2ca02c"), ("monte-carlo", "#1f77b4")].iter().enumerate() {
+    for (k, (name, colour)) in
+        [("grid", "#d62728"), ("stratified", "#2ca02c"), ("monte-carlo", "#1f77b4")].iter().enumerate()
+    {
         let pts: Vec<String> = rows
             .iter()
             .filter(|r| r.strategy == *name)
             .map(|r| format!("{:.1},{:.1}", px(r.ns_per_point), py(r.rmse)))
             .collect();
-        let _ = writeln!(s, "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>", pts.join(" "));
+        let _ = writeln!(
+            s,
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
+            pts.join(" ")
+        );
         for r in rows.iter().filter(|r| r.strategy == *name) {
             let _ = writeln!(
                 s,

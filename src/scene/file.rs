@@ -270,11 +270,10 @@ pub(super) fn parse_objects(
             _ => None,
         };
         infos.push(ObjectInfo { line, material, mesh });
-        let (geometry, transform) =
-            build_object(shape, &base, accel, &mut meshes, load_mesh).map_err(|e| match e {
-                BuildError::Message(m) => err(m),
-                BuildError::Input(e) => e,
-            })?;
+        let (geometry, transform) = build_object(shape, &base, accel, &mut meshes, load_mesh).map_err(|e| match e {
+            BuildError::Message(m) => err(m),
+            BuildError::Input(e) => e,
+        })?;
         let geometry = match transform {
             Some(t) => Geometry::Instance(Box::new(Instance::new(geometry, t))),
             None => geometry,

@@ -274,7 +274,8 @@ pub fn parse_world(text: &str, path: &Path, accel: AccelKind) -> Result<World, I
     let mut world = World::new(camera);
     if let Some(r) = desc.render {
         let line = line_of(r.span().start);
-        world.settings = render_settings(r.into_inner()).map_err(|m| InputError::at(path, line, format!("render: {m}")))?;
+        world.settings =
+            render_settings(r.into_inner()).map_err(|m| InputError::at(path, line, format!("render: {m}")))?;
     }
 
     let mut names: HashMap<String, u32> = HashMap::new();
@@ -344,9 +345,12 @@ fn camera_spec(c: CameraDesc) -> Result<CameraSpec, String> {
         }
         (None, None, None) => {
             let need = |x: Option<f64>, n: &str| x.map(|v| v as f32).ok_or_else(|| format!("`{n}` is missing"));
-            let center = v3(c.center.ok_or("give eye, target and fov, or the lecture's center, view, distance, left, right, bottom, top")?);
+            let center = v3(c.center.ok_or(
+                "give eye, target and fov, or the lecture's center, view, distance, left, right, bottom, top",
+            )?);
             let view = v3(c.view.ok_or("`view` is missing")?);
-            let extents = (need(c.left, "left")?, need(c.right, "right")?, need(c.bottom, "bottom")?, need(c.top, "top")?);
+            let extents =
+                (need(c.left, "left")?, need(c.right, "right")?, need(c.bottom, "bottom")?, need(c.top, "top")?);
             let cam = Camera::new(center, view, up, need(c.distance, "distance")?, extents, nx, ny)
                 .map_err(|e| e.to_string())?;
             Ok(CameraSpec::Lecture(cam))
@@ -416,16 +420,21 @@ fn material(m: &MaterialDesc) -> Material {
 }
 
 fn light(l: LightDesc) -> Result<Light, String> {
-    let bad = |what: &str| format!("{what}: check that positions are finite, directions non-zero, colours finite and non-negative");
+    let bad = |what: &str| {
+        format!("{what}: check that positions are finite, directions non-zero, colours finite and non-negative")
+    };
     match l {
-        LightDesc::Point { position, intensity } => Light::point(v3(position), color(intensity)).ok_or_else(|| bad("point")),
+        LightDesc::Point { position, intensity } => {
+            Light::point(v3(position), color(intensity)).ok_or_else(|| bad("point"))
+        }
         LightDesc::Directional { direction, irradiance } => {
             Light::directional(v3(direction), color(irradiance)).ok_or_else(|| bad("directional"))
         }
         LightDesc::Spot { position, direction, intensity, outer, inner } => {
             let inner = inner.unwrap_or(outer);
-            Light::spot(v3(position), v3(direction), color(intensity), outer as f32, inner as f32)
-                .ok_or_else(|| "spot: needs 0 <= inner <= outer <= 180 degrees, a non-zero direction, finite values".into())
+            Light::spot(v3(position), v3(direction), color(intensity), outer as f32, inner as f32).ok_or_else(|| {
+                "spot: needs 0 <= inner <= outer <= 180 degrees, a non-zero direction, finite values".into()
+            })
         }
         LightDesc::Rectangle { corner, edge_u, edge_v, radiance, two_sided } => {
             Light::parallelogram(v3(corner), v3(edge_u), v3(edge_v), color(radiance), two_sided)
@@ -435,9 +444,8 @@ fn light(l: LightDesc) -> Result<Light, String> {
             Light::disk(v3(center), v3(normal), radius as f32, color(radiance), two_sided)
                 .ok_or_else(|| "disk: needs a positive radius and a non-zero normal".into())
         }
-        LightDesc::Sphere { center, radius, radiance } => {
-            Light::sphere(v3(center), radius as f32, color(radiance)).ok_or_else(|| "sphere: needs a positive radius".into())
-        }
+        LightDesc::Sphere { center, radius, radiance } => Light::sphere(v3(center), radius as f32, color(radiance))
+            .ok_or_else(|| "sphere: needs a positive radius".into()),
     }
 }
 
@@ -510,7 +518,7 @@ fn mtl_material(m: &tobj::Material) -> Material {
         transparency = Vec3::ONE - mirror;
     }
     transparency = transparency.min(Vec3::ONE - mirror);
-    let fresnel = if matches!(illum, 5 | 6 | 7) || transparent { FresnelMode::Exact } else { FresnelMode::Off };
+    let fresnel = if matches!(illum, 5..=7) || transparent { FresnelMode::Exact } else { FresnelMode::Off };
     Material {
         diffuse: c(m.diffuse) * dissolve,
         specular: if mirror == Vec3::ZERO { ks } else { Vec3::ZERO },
