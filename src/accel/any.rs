@@ -1,7 +1,8 @@
 //! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
 
 use super::{
-    Accel, AccelStats, BruteForce, Bvh, BvhConfig, Grid, GridConfig, KdTree, KdTreeConfig, Primitives, WideBvh,
+    Accel, AccelStats, BruteForce, Bsp, BspConfig, Bvh, BvhConfig, Grid, GridConfig, KdTree, KdTreeConfig, Primitives,
+    WideBvh,
 };
 use crate::{Hit, Ray};
 
@@ -10,6 +11,8 @@ use crate::{Hit, Ray};
 pub enum AccelKind {
     /// Every primitive for every ray.
     Brute,
+    /// The BSP tree with arbitrary planes (the lecture's, traversal fixed).
+    Bsp,
     /// The best BVH for the set: the 4-wide [`WideBvh`] for triangle meshes, the
     /// binary [`Bvh`] for everything else.
     Bvh,
@@ -30,13 +33,14 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 5] =
-        [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid, AccelKind::KdTree];
+    pub const ALL: [AccelKind; 6] =
+        [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid, AccelKind::KdTree, AccelKind::Bsp];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
         match self {
             AccelKind::Brute => "brute",
+            AccelKind::Bsp => "bsp",
             AccelKind::Bvh => "bvh",
             AccelKind::Bvh2 => "bvh2",
             AccelKind::Grid => "grid",
@@ -65,6 +69,8 @@ impl AccelKind {
 pub enum AnyAccel {
     /// Brute force.
     Brute(BruteForce),
+    /// The BSP tree.
+    Bsp(Bsp),
     /// The binary BVH.
     Bvh(Bvh),
     /// The 4-wide triangle BVH.
@@ -79,6 +85,7 @@ macro_rules! dispatch {
     ($self:ident, $a:ident => $e:expr) => {
         match $self {
             AnyAccel::Brute($a) => $e,
+            AnyAccel::Bsp($a) => $e,
             AnyAccel::Bvh($a) => $e,
             AnyAccel::WideBvh($a) => $e,
             AnyAccel::Grid($a) => $e,
@@ -95,6 +102,7 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
             AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
             AccelKind::Grid => AnyAccel::Grid(Grid::build(prims, &GridConfig::default())),
             AccelKind::KdTree => AnyAccel::KdTree(KdTree::build(prims, &KdTreeConfig::default())),
+            AccelKind::Bsp => AnyAccel::Bsp(Bsp::build(prims, &BspConfig::default())),
             AccelKind::Bvh if prims.triangles().is_some() => {
                 AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))
             }

@@ -9,6 +9,7 @@
 
 mod any;
 mod brute;
+mod bsp;
 mod bvh;
 mod clip;
 pub mod counters;
@@ -21,6 +22,7 @@ mod wide_bvh;
 
 pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};
 pub use brute::BruteForce;
+pub use bsp::{Bsp, BspConfig, BspNaive};
 pub use bvh::{Bvh, BvhConfig, SahBuilder};
 pub use grid::{Grid, GridConfig};
 pub use kdtree::{KdTree, KdTreeConfig};
