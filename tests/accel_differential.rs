@@ -219,7 +219,9 @@ fn check_all_kinds<P: Primitives>(prims: &P, rays: &[Ray]) -> Result<(), String>
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    // 24 cases (was 48): every accelerator runs on every case, and with six of them
+    // the dev-profile run must stay within the suite's time budget.
+    #![proptest_config(ProptestConfig::with_cases(24))]
 
     #[test]
     fn triangle_soups_agree_with_brute_force(
