@@ -213,6 +213,6 @@ impl SplitMix {
 
     /// Uniform in 0..n (n > 0), by the multiply-shift reduction (Lemire 2019).
     fn below(&mut self, n: usize) -> usize {
-        ((self.next() >> 32) * n as u64 >> 32) as usize
+        (((self.next() >> 32) * n as u64) >> 32) as usize
     }
 }
