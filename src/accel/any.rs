@@ -1,8 +1,8 @@
 //! Run-time choice of accelerator: the `--accel` of the CLI, and `auto`.
 
 use super::{
-    Accel, AccelStats, BruteForce, Bsp, BspConfig, Bvh, BvhConfig, Grid, GridConfig, KdTree, KdTreeConfig, Primitives,
-    WideBvh,
+    Accel, AccelStats, BruteForce, Bsp, BspConfig, Bvh, BvhConfig, Grid, GridConfig, KdTree, KdTreeConfig, Octree,
+    OctreeConfig, Primitives, WideBvh,
 };
 use crate::{Hit, Ray};
 
@@ -22,6 +22,8 @@ pub enum AccelKind {
     Grid,
     /// The SAH k-d tree (Wald & Havran 2006).
     KdTree,
+    /// The octree.
+    Octree,
     /// Brute force below [`AUTO_BRUTE_MAX`] primitives, else the best measured
     /// structure (the BVH: see `docs/accel.md` for the measurements).
     #[default]
@@ -33,8 +35,15 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 6] =
-        [AccelKind::Brute, AccelKind::Bvh, AccelKind::Bvh2, AccelKind::Grid, AccelKind::KdTree, AccelKind::Bsp];
+    pub const ALL: [AccelKind; 6] = [
+        AccelKind::Brute,
+        AccelKind::Bvh,
+        AccelKind::Bvh2,
+        AccelKind::Grid,
+        AccelKind::KdTree,
+        AccelKind::Octree,
+        AccelKind::Bsp,
+    ];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -45,6 +54,7 @@ impl AccelKind {
             AccelKind::Bvh2 => "bvh2",
             AccelKind::Grid => "grid",
             AccelKind::KdTree => "kdtree",
+            AccelKind::Octree => "octree",
             AccelKind::Auto => "auto",
         }
     }
@@ -79,6 +89,8 @@ pub enum AnyAccel {
     Grid(Grid),
     /// The k-d tree.
     KdTree(KdTree),
+    /// Octree.
+    Octree(Octree),
 }
 
 macro_rules! dispatch {
@@ -90,6 +102,7 @@ macro_rules! dispatch {
             AnyAccel::WideBvh($a) => $e,
             AnyAccel::Grid($a) => $e,
             AnyAccel::KdTree($a) => $e,
+            AnyAccel::Octree($a) => $e,
         }
     };
 }
@@ -102,6 +115,7 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
             AccelKind::Brute => AnyAccel::Brute(BruteForce::build(prims, &())),
             AccelKind::Grid => AnyAccel::Grid(Grid::build(prims, &GridConfig::default())),
             AccelKind::KdTree => AnyAccel::KdTree(KdTree::build(prims, &KdTreeConfig::default())),
+            AccelKind::Octree => AnyAccel::Octree(Octree::build(prims, &OctreeConfig::default())),
             AccelKind::Bsp => AnyAccel::Bsp(Bsp::build(prims, &BspConfig::default())),
             AccelKind::Bvh if prims.triangles().is_some() => {
                 AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))

@@ -18,6 +18,7 @@
 //!   cell, is never lost or wrongly preferred.
 
 use super::Grid;
+use crate::accel::mailbox::Mailbox;
 use crate::accel::{Primitives, counters};
 use crate::numeric::gamma;
 use crate::{Hit, Ray, SlabRay};
@@ -38,27 +39,6 @@ fn lower(t: f32) -> f32 {
 #[inline(always)]
 fn upper(t: f32) -> f32 {
     t + t.abs() * slack()
-}
-
-/// Mailbox slots (a power of two): the last primitive tested per slot.
-const MAILBOX: usize = 8;
-
-/// A direct-mapped record of primitives already tested by this ray.
-struct Mailbox([u32; MAILBOX]);
-
-impl Mailbox {
-    fn new() -> Mailbox {
-        Mailbox([u32::MAX; MAILBOX])
-    }
-
-    /// Whether `p` was tested already; records it if not.
-    #[inline(always)]
-    fn seen(&mut self, p: u32) -> bool {
-        let slot = &mut self.0[p as usize & (MAILBOX - 1)];
-        let seen = *slot == p;
-        *slot = p;
-        seen
-    }
 }
 
 pub(super) fn intersect<P: Primitives + ?Sized>(grid: &Grid, prims: &P, ray: &Ray) -> Option<Hit> {
