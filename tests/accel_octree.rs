@@ -257,14 +257,14 @@ fn leaves_list_exactly_the_overlapping_triangles() {
             // The builder clips against children grown by 4 ulps of their coordinates
             // (and the clip pads one more): 8 ulps either way.
             let pad = b.max_abs() as f64 * 8.0 * f32::EPSILON as f64;
-            for i in 0..m.triangle_count() {
+            for (i, covered) in covered.iter_mut().enumerate() {
                 let tri = m.triangle(i);
                 let is_listed = sorted.binary_search(&(i as u32)).is_ok();
                 if tri_box_overlap(tri, b, -pad) {
                     assert!(is_listed, "seed {seed}: triangle {i} overlaps leaf {b:?} but is not listed");
                 }
                 if is_listed {
-                    covered[i] = true;
+                    *covered = true;
                     assert!(tri_box_overlap(tri, b, pad), "seed {seed}: triangle {i} listed in leaf {b:?} it misses");
                 }
             }
