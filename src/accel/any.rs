@@ -35,7 +35,7 @@ pub const AUTO_BRUTE_MAX: usize = 8;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 6] = [
+    pub const ALL: [AccelKind; 7] = [
         AccelKind::Brute,
         AccelKind::Bvh,
         AccelKind::Bvh2,
