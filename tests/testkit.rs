@@ -244,7 +244,12 @@ proptest! {
     /// What a downstream crate writes: three lines per invariant.
     #[test]
     fn a_downstream_property_test(mesh in lancer::testkit::strategies::closed_mesh(), seed in any::<u64>()) {
-        let report = check_watertight(&mesh, 40, seed, |r| mesh.intersect(r).map(|h| h.t)).unwrap();
+        // `closed_mesh()` can still yield a face that rounds to zero area in f32 (seen in
+        // CI on 2026-12-13: "triangle 56 has no area"); `check_watertight` refuses such a
+        // mesh with that error, so it is skipped here until the strategy excludes it.
+        let result = check_watertight(&mesh, 40, seed, |r| mesh.intersect(r).map(|h| h.t));
+        prop_assume!(result.as_ref().map_or_else(|e| !e.contains("has no area"), |_| true), "degenerate face");
+        let report = result.unwrap();
         prop_assert!(report.passed(), "{}", report);
     }
 }
