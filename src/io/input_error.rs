@@ -41,8 +41,29 @@ impl core::fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-fn read(path: &Path) -> Result<std::vec::Vec<u8>, InputError> {
+/// The largest input file the readers accept, 4 GiB (10⁸ rays are 3.2 GB): a
+/// larger one is refused before any of it is read, as is anything that is not
+/// a regular file (a directory, `/dev/zero`, a pipe), so a wrong path cannot
+/// exhaust memory or hang the reader.
+pub const MAX_INPUT_BYTES: u64 = 1 << 32;
+
+/// Reads an input file within [`MAX_INPUT_BYTES`]; every failure names the file.
+pub fn read_input(path: &Path) -> Result<std::vec::Vec<u8>, InputError> {
+    let meta = std::fs::metadata(path).map_err(|e| InputError::new(path, e.to_string()))?;
+    if !meta.is_file() {
+        return Err(InputError::new(path, "not a regular file"));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(InputError::new(
+            path,
+            std::format!("{} bytes, over the {MAX_INPUT_BYTES}-byte limit for input files", meta.len()),
+        ));
+    }
     std::fs::read(path).map_err(|e| InputError::new(path, e.to_string()))
+}
+
+fn read(path: &Path) -> Result<std::vec::Vec<u8>, InputError> {
+    read_input(path)
 }
 
 /// Reads and parses an OBJ file into a mesh.

@@ -12,6 +12,6 @@ mod ray_file;
 
 pub use hit_file::{HIT_RECORD_BYTES, HitRecord, decode_hits, decode_occlusion, encode_hits, encode_occlusion};
 #[cfg(feature = "std")]
-pub use input_error::{InputError, load_obj, read_rays};
+pub use input_error::{InputError, MAX_INPUT_BYTES, load_obj, read_input, read_rays};
 pub use obj::{ObjError, ObjErrorKind, ObjMesh, parse_obj};
 pub use ray_file::{RAY_RECORD_BYTES, RayFileError, decode_rays, encode_rays};

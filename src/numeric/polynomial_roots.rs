@@ -236,10 +236,20 @@ impl<T: Real> Poly<T> {
         Some(Poly { c, n })
     }
 
+    /// p′, or p′/n where i·cᵢ overflows (same roots: the critical points are
+    /// all the derivative is used for). Without the fallback a coefficient near
+    /// the top of the range gave an infinite derivative, no critical points, and
+    /// missed roots (found by the `roots` fuzz target: −1.7·10⁻⁴x + 3.4·10³⁸x³
+    /// lost its roots ±7·10⁻²²).
     fn derivative(&self) -> Poly<T> {
         let mut d = [T::ZERO; 5];
         for i in 1..=self.n {
             d[i - 1] = self.c[i] * T::from_f64(i as f64);
+        }
+        if d.iter().any(|x| !x.is_finite()) {
+            for i in 1..=self.n {
+                d[i - 1] = self.c[i] * T::from_f64(i as f64 / self.n as f64);
+            }
         }
         Poly { c: d, n: self.n - 1 }
     }

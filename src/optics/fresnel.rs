@@ -17,6 +17,9 @@ use crate::float::{powf, sqrt};
 /// ```
 #[inline]
 pub fn fresnel_dielectric(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    if !valid_indices(n1, n2) {
+        return 1.0;
+    }
     let cos_i = cos_i.abs().min(1.0);
     let sin2_t = sin2_transmitted(cos_i, n1, n2);
     if sin2_t > 1.0 {
@@ -29,6 +32,16 @@ pub fn fresnel_dielectric(cos_i: f32, n1: f32, n2: f32) -> f32 {
     if r.is_nan() { 1.0 } else { r.min(1.0) }
 }
 
+/// Positive finite indices: for any others [`refract`](super::refract) gives no
+/// transmitted ray, so both reflectances are 1 (all light reflected), never a
+/// value that would send energy into a ray that does not exist. (Found by the
+/// `optics` fuzz target: negative indices with n₁ < n₂ made the TIR predicate
+/// true while Schlick's form, which only tests it for n₁ > n₂, returned < 1.)
+#[inline]
+fn valid_indices(n1: f32, n2: f32) -> bool {
+    n1 > 0.0 && n2 > 0.0 && n1.is_finite() && n2.is_finite()
+}
+
 /// Schlick's approximation R₀ + (1 − R₀)(1 − cos θ)⁵, R₀ = ((n₁−n₂)/(n₁+n₂))².
 ///
 /// θ is the *larger* of the two angles: the transmitted one when leaving a denser
@@ -36,6 +49,9 @@ pub fn fresnel_dielectric(cos_i: f32, n1: f32, n2: f32) -> f32 {
 /// on total internal reflection, by the same predicate as the exact form.
 #[inline]
 pub fn fresnel_schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    if !valid_indices(n1, n2) {
+        return 1.0;
+    }
     let cos_i = cos_i.abs().min(1.0);
     let r0 = (n1 - n2) / (n1 + n2);
     let r0 = r0 * r0;

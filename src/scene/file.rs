@@ -209,7 +209,7 @@ struct RotateDesc {
 /// Loads a scene file (meshes relative to its directory); every mesh and the top
 /// level are accelerated by `accel`.
 pub fn load_scene(path: &Path, accel: AccelKind) -> Result<Scene, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::new(path, e.to_string()))?;
+    let bytes = crate::io::read_input(path)?;
     let text = String::from_utf8(bytes).map_err(|_| InputError::new(path, "not UTF-8"))?;
     parse_scene(&text, path, accel)
 }

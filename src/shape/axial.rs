@@ -55,10 +55,13 @@ pub(crate) struct Axial {
     caps: bool,
     /// ρ² of the caps in q (at y_min, y_max).
     cap_r2: [f32; 2],
-    /// The point rays are shifted toward, in q, and whether only the xz
-    /// distance counts (an infinite cylinder: its axis).
+    /// The point rays are shifted toward (the q box centre), and for a
+    /// cylinder (ρ constant: F does not depend on y) the axis segment instead:
+    /// x = z = 0, y in [axis_lo, axis_hi].
     center: Vec3,
-    xz_shift: bool,
+    cylinder: bool,
+    axis_lo: f32,
+    axis_hi: f32,
     /// Quick reject for finite shapes, in q.
     reject: Option<BoundingSphere>,
     /// Object-space bounds.
@@ -121,9 +124,8 @@ impl Axial {
             min: DVec3::new(-rho_max, ylo, -rho_max).as_vec3(),
             max: DVec3::new(rho_max, yhi, rho_max).as_vec3(),
         };
-        let finite = q_box.is_finite();
-        let center = if finite { q_box.center() } else { Vec3::ZERO };
-        let xz_shift = !finite && constant;
+        let (axis_lo, axis_hi) = (q_box.min.y, q_box.max.y);
+        let center = if q_box.is_finite() { q_box.center() } else { Vec3::ZERO };
         let reject = BoundingSphere::around(&q_box);
         // Object-space bounds: the q box unscaled, padded by 16u of its size and
         // position (the hit points' rounding, as the sphere's box).
@@ -154,7 +156,9 @@ impl Axial {
             caps,
             cap_r2,
             center,
-            xz_shift,
+            cylinder: constant,
+            axis_lo,
+            axis_hi,
             reject,
             bounds,
         })
@@ -253,13 +257,15 @@ impl Axial {
             return None;
         }
         let unscale = |tau: f32| (tau as f64 * sd as f64 / self.s as f64) as f32;
-        // Move the origin to the point of the ray closest to the centre.
-        let tc = if self.xz_shift {
-            let dxz = d.x * d.x + d.z * d.z;
-            if dxz > 0.0 { -(o.x * d.x + o.z * d.z) / dxz } else { 0.0 }
-        } else {
-            -(o - self.center).dot(d) / d.length_squared()
-        };
+        // Move the origin to the point of the ray closest to the centre; for a
+        // cylinder, to (about) the point closest to its axis segment, where
+        // every side hit lies within the radius: the shift then rounds the
+        // origin by u·(distance to the axis), never by u·(the length). (The
+        // centre shift failed for needle cylinders: a ray crossing one far from
+        // its middle moved by half the length along the ray, and the quadratic,
+        // formed from an origin hundreds of radii away, gave false hits; found
+        // by the `shapes` fuzz target.)
+        let tc = if self.cylinder { self.axis_shift(o, d) } else { -(o - self.center).dot(d) / d.length_squared() };
         let o = o + d * tc;
         let mut best: Option<AxialHit> = None;
         let consider = |sigma: f32, prim: u32, mut q: Vec3, best: &mut Option<AxialHit>| {
@@ -303,6 +309,32 @@ impl Axial {
             }
         }
         best
+    }
+}
+
+impl Axial {
+    /// τ of the point of q(τ) = o + τ·d closest to the axis line, moved to the
+    /// closest point to the nearer end of the axis segment when it falls
+    /// beyond one (or, for a ray parallel to the axis, the segment's point
+    /// nearest the origin).
+    #[inline]
+    fn axis_shift(&self, o: Vec3, d: Vec3) -> f32 {
+        let dxz = d.x * d.x + d.z * d.z;
+        let (lo, hi) = (self.axis_lo, self.axis_hi);
+        if dxz > 0.0 {
+            let tc = -(o.x * d.x + o.z * d.z) / dxz;
+            let y = o.y + d.y * tc;
+            if y >= lo && y <= hi {
+                return tc;
+            }
+            let end = if y < lo { lo } else { hi };
+            if end.is_finite() {
+                return -(o - Vec3::new(0.0, end, 0.0)).dot(d) / d.length_squared();
+            }
+            return tc;
+        }
+        let y = o.y.clamp(lo, hi);
+        if y.is_finite() { -(o - Vec3::new(0.0, y, 0.0)).dot(d) / d.length_squared() } else { 0.0 }
     }
 }
 

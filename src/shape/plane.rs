@@ -60,10 +60,14 @@ impl Plane {
 
 impl Shape for Plane {
     fn bounds(&self) -> Aabb {
-        // Axis-aligned planes have a flat box; all others fill space.
+        // Axis-aligned planes have a flat box; all others fill space. Aligned
+        // means the other two components are 0: a normal tilted by up to ~2⁻¹²
+        // still has a component that rounds to exactly ±1 (found by the `shapes`
+        // fuzz target: a flat box around a tilted plane, hits far outside it).
         let mut b = Aabb::INFINITE;
         for axis in 0..3 {
-            if self.normal[axis].abs() == 1.0 {
+            let aligned = (0..3).all(|k| k == axis || self.normal[k] == 0.0);
+            if aligned {
                 b.min[axis] = self.point[axis];
                 b.max[axis] = self.point[axis];
             }

@@ -1,0 +1,115 @@
+//! `lancer` on malformed and hostile files (docs/input-policy.md): every failure is
+//! one line on stderr naming the file (and line), exit status 2, never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn lancer(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lancer")).args(args).output().expect("run lancer")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lancer-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(name).to_str().unwrap().to_string()
+}
+
+/// Asserts one line `lancer: error: FILE[:LINE]: …`, exit status 2, no panic.
+fn one_line_error(out: &Output, file: &str, line: Option<usize>) {
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {err}");
+    assert!(err.starts_with("lancer: error: "), "{err}");
+    assert!(err.contains(file), "{err} should name {file}");
+    if let Some(l) = line {
+        assert!(err.contains(&format!("{file}:{l}:")), "{err} should name line {l}");
+    }
+}
+
+fn trace(scene: &str, rays: &str) -> Output {
+    let out = tmp("out.hits");
+    lancer(&["trace", scene, rays, "--out", out.to_str().unwrap()])
+}
+
+fn good_rays() -> String {
+    let p = tmp("good.rays");
+    let rec: Vec<u8> =
+        [0.0f32, 0.0, 5.0, 0.0, 0.0, 0.0, -1.0, f32::INFINITY].iter().flat_map(|x| x.to_le_bytes()).collect();
+    std::fs::write(&p, rec).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn write(name: &str, bytes: &[u8]) -> String {
+    let p = tmp(name);
+    std::fs::write(&p, bytes).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn ragged_ray_file() {
+    for len in [1usize, 31, 33, 1000] {
+        let rays = write(&format!("ragged{len}.rays"), &vec![0xFFu8; len]);
+        one_line_error(&trace(&fixture("octahedron.obj"), &rays), &rays, None);
+    }
+    // NaN-filled records are rays (they miss): accepted.
+    let nan = write("nan.rays", &[0xFFu8; 64]);
+    assert!(trace(&fixture("octahedron.obj"), &nan).status.success());
+}
+
+#[test]
+fn malformed_obj_files() {
+    let cases: [(&str, &[u8], usize); 7] = [
+        ("nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", 2),
+        ("inf.obj", b"v 0 0 0\nv 1 0 0\nv 1e39 1 0\nf 1 2 3\n", 3),
+        ("word.obj", b"v 0 0 zero\n", 1),
+        ("short.obj", b"v 0 0\n", 1),
+        ("zero.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4),
+        ("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 99999999999\n", 5),
+        ("binary.obj", b"v 0 0 0\nf \xff\xfe\x00 1 2\n", 2),
+    ];
+    for (name, bytes, line) in cases {
+        let obj = write(name, bytes);
+        one_line_error(&trace(&obj, &good_rays()), &obj, Some(line));
+    }
+}
+
+#[test]
+fn malformed_scene_files() {
+    let cases: [(&str, &str, Option<usize>); 6] = [
+        ("syntax.toml", "[[object]\nshape = \"sphere\"\n", Some(1)),
+        ("huge.toml", "[[object]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1e300\n", Some(1)),
+        ("nan.toml", "[[object]]\nshape = \"sphere\"\ncenter = [nan, 0, 0]\nradius = 1\n", Some(1)),
+        (
+            "singular.toml",
+            "[[object]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\ntransform = { scale = 0 }\n",
+            Some(1),
+        ),
+        ("deep.toml", &format!("a = {}{}\n", "[".repeat(5000), "]".repeat(5000)), None),
+        ("missing-mesh.toml", "[[object]]\nshape = \"mesh\"\nfile = \"no-such-mesh.obj\"\n", None),
+    ];
+    for (name, text, line) in cases {
+        let scene = write(name, text.as_bytes());
+        let out = trace(&scene, &good_rays());
+        let file = if name == "missing-mesh.toml" { "no-such-mesh.obj".to_string() } else { scene };
+        one_line_error(&out, &file, line);
+    }
+    let binary = write("binary.toml", b"\xff\xfe\x00\x01");
+    one_line_error(&trace(&binary, &good_rays()), &binary, None);
+}
+
+#[test]
+fn non_regular_files_are_refused() {
+    let dir = tmp("a-directory.obj");
+    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dir.to_str().unwrap().to_string();
+    one_line_error(&trace(&dir, &good_rays()), &dir, None);
+    if Path::new("/dev/zero").exists() {
+        // Would never end if read: refused from its metadata.
+        one_line_error(&trace(&fixture("octahedron.obj"), "/dev/zero"), "/dev/zero", None);
+    }
+}

@@ -1,0 +1,67 @@
+//! Regressions from the fuzz targets (`fuzz/`, `fuzz-checks/`): each case is the
+//! minimised finding, stated as the contract it broke. The raw inputs are also in
+//! `fuzz/corpus/<target>/`, replayed by `fuzz-checks/tests/replay.rs`.
+
+use lancer::glam::Vec3;
+use lancer::numeric::polynomial_roots;
+use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
+use lancer::{Cylinder, Plane, Ray, Shape};
+
+/// `shapes`: a needle cylinder (radius 2.5·10⁻¹⁰, height 19) and a ray passing
+/// 5.7·10⁻⁵ from its axis, 9 units from its middle: the origin used to be moved
+/// to the ray's point nearest the box centre, ~10 q-units along the ray, and the
+/// quadratic formed there reported a side hit 7.5·10⁻⁵ from the axis.
+#[test]
+fn needle_cylinder_far_from_its_middle() {
+    let c = Cylinder::new(2.5e-10, -8.557714, 10.677445, true).unwrap();
+    let ray =
+        Ray::new(Vec3::new(6.6611325e-28, 1.1869205e-22, 5.7177735e-5), Vec3::new(-1771.3445, 1804.343, -2.5288086));
+    assert!(c.intersect(&ray).is_none(), "{:?}", c.intersect(&ray));
+    assert!(!c.occluded(&ray));
+    // Still hit when aimed at the axis there.
+    let hit = c.intersect(&Ray::new(Vec3::new(1e-6, 9.0, 0.0), Vec3::new(-1.0, 0.0, 0.0))).expect("head-on");
+    assert!((hit.t - 1e-6).abs() < 1e-9, "{hit:?}");
+}
+
+/// `shapes`: a plane whose unit normal has a component that rounds to exactly
+/// −1 (the others ~2·10⁻⁴ and 10⁻³⁵) got a flat box x ∈ [0, 0], though it is
+/// tilted; its hits (here at x ≈ −7.6·10³⁴) lay outside its bounds, which an
+/// accelerator would have culled.
+#[test]
+fn nearly_axis_aligned_plane_is_unbounded() {
+    let p = Plane::new(Vec3::ZERO, Vec3::new(-1.0, 1.5823075e-35, -0.00022527279)).unwrap();
+    assert_eq!(p.normal().x, -1.0);
+    let b = p.bounds();
+    assert!(b.min.x == f32::NEG_INFINITY && b.max.x == f32::INFINITY, "{b:?}");
+    // An exactly aligned one keeps its flat box.
+    let q = Plane::new(Vec3::new(2.0, 0.0, 0.0), -Vec3::X).unwrap();
+    assert_eq!((q.bounds().min.x, q.bounds().max.x), (2.0, 2.0));
+}
+
+/// `optics`: with negative indices (n₁ = −7.28 < n₂ = −2.47) the TIR predicate
+/// held and refract gave no ray, but Schlick's form (which tests TIR only for
+/// n₁ > n₂) returned 0.24. Invalid indices now reflect everything in both forms.
+#[test]
+fn fresnel_of_invalid_indices_is_one() {
+    let (cos, n1, n2) = (0.81649655, -7.2785645, -2.4660645);
+    assert!(total_internal_reflection(cos, n1, n2));
+    assert!(refract(Vec3::new(0.0, -cos, (1.0 - cos * cos).sqrt()), Vec3::Y, n1, n2).is_none());
+    for (n1, n2) in [(n1, n2), (-2.2262364e-37, -1.917669e-37), (0.0, 1.5), (1.0, f32::NAN), (f32::INFINITY, 1.0)] {
+        assert_eq!(fresnel_dielectric(cos, n1, n2), 1.0, "{n1} {n2}");
+        assert_eq!(fresnel_schlick(cos, n1, n2), 1.0, "{n1} {n2}");
+    }
+    assert!((fresnel_schlick(1.0, 1.0, 1.5) - 0.04).abs() < 1e-6);
+}
+
+/// `roots`: −1.7·10⁻⁴x + 3.4·10³⁸x³ has roots 0, ±7.15·10⁻²²; the derivative's
+/// 3·c₃ overflowed f32, so no critical points were found and only 0 was returned.
+#[test]
+fn derivative_overflow_keeps_the_roots() {
+    let c = [0.0f32, -0.00017387695, 0.0, 3.4028235e38, 0.0];
+    let r = polynomial_roots(&c);
+    let want = (0.00017387695f64 / 3.4028235e38f64).sqrt();
+    assert_eq!(r.len(), 3, "{r:?}");
+    assert!((r.as_slice()[0] as f64 + want).abs() <= 1e-6 * want, "{r:?}");
+    assert_eq!(r.as_slice()[1], 0.0);
+    assert!((r.as_slice()[2] as f64 - want).abs() <= 1e-6 * want, "{r:?}");
+}
