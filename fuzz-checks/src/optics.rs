@@ -30,7 +30,7 @@ fn run(u: &mut Unstructured) -> Result<()> {
         // The same directions made unit (in f64, then rounded).
         let (Some(iu), Some(nu)) = (unit(i), unit(n)) else { continue };
         any_input(iu, nu, n1, n2);
-        if n1 >= 1e-6 && n1 <= 1e6 && n2 >= 1e-6 && n2 <= 1e6 {
+        if (1e-6..=1e6).contains(&n1) && (1e-6..=1e6).contains(&n2) {
             unit_input(iu, nu, n1, n2);
         }
     }

@@ -206,7 +206,8 @@ fn check_polynomial(c: &[f32], interval: Option<(f32, f32)>) {
             .map(|(_, &y)| (y - x).abs())
             .chain([(x - lo).abs(), (hi - x).abs()])
             .fold(f64::INFINITY, f64::min);
-        if !(16.0 * err < gap) {
+        // (NaN err or gap: no claim either.)
+        if (16.0 * err).partial_cmp(&gap) != Some(core::cmp::Ordering::Less) {
             continue;
         }
         assert!(

@@ -194,11 +194,10 @@ impl Axial {
         }
     }
 
-    /// F in q at a q-space point, f32.
-    #[inline]
     /// [`crate::Shape::spawn_error`]: p's distance from the side (a posteriori,
     /// from F) or from its cap plane (f64), plus the stated band
-    /// 8u·(|p − c| + L) (c the point rays are shifted toward, L ≤ 2/s).
+    /// 8u·(|p − c| + L) (c the point rays are shifted toward, L ≤ 2/s; for a
+    /// finite cylinder |p − c| is bounded by twice the box diagonal).
     pub fn spawn_error(&self, p: Vec3, prim: u32) -> Option<f32> {
         let s = self.s as f64;
         let q = p * self.s;
@@ -210,13 +209,27 @@ impl Axial {
             (q.y as f64 - y as f64).abs()
         };
         let mut rel = q.as_dvec3() - self.center.as_dvec3();
-        if self.xz_shift {
-            rel.y = 0.0;
-        }
-        let band_q = 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (rel.length() + 2.0);
+        let reach = match (&self.reject, self.cylinder) {
+            // A finite cylinder shifts the origin to the ray's point nearest its
+            // axis segment (`axis_shift`): inside the q box (D its diagonal) when
+            // that point lies on the segment, else within D of an end, so any
+            // hit point p lies within 2D = 4·(bounding radius) of it.
+            (Some(sphere), true) => 4.0 * sphere.radius as f64,
+            // An infinite cylinder: only the distance from the axis counts.
+            (None, true) => {
+                rel.y = 0.0;
+                rel.length()
+            }
+            // Every other shape: the shift is to the point nearest the centre,
+            // so |p − shifted origin| ≤ |p − c|.
+            (_, false) => rel.length(),
+        };
+        let band_q = 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (reach + 2.0);
         super::bound_f32((dist_q + band_q) / s)
     }
 
+    /// F in q at a q-space point, f32.
+    #[inline]
     pub fn value_q(&self, q: Vec3) -> f32 {
         q.x * q.x + q.z * q.z - (self.alpha * q.y * q.y + self.beta * q.y + self.gamma)
     }
