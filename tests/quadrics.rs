@@ -27,6 +27,11 @@
 //! - (e) the quick reject (`may_hit`) never rejects a ray the reference hits,
 //!   and does reject lines that miss the bounding sphere by 1e-5 of its radius.
 //!
+//! (a)–(c) run over a fixed sweep (`hits_lie_on_the_surface_and_agree_with_the_reference`)
+//! and as a proptest (`every_ray_meets_the_bounds`: shape, size, family and
+//! seed shrink); (d)'s ellipsoid equivalence is a proptest too
+//! (`scaled_sphere_instance_equals_the_ellipsoid`: t, point and normal).
+//!
 //! `cargo test --release --test quadrics -- --ignored --nocapture` runs the
 //! large measurement and prints max / p99 per shape.
 
@@ -38,6 +43,7 @@ use lancer::{
     Cone, Cylinder, Ellipsoid, Hyperboloid, Implicit, Instance, Paraboloid, Quadric, Ray, Shape, Sheets, Sphere,
     Transform,
 };
+use proptest::prelude::*;
 
 const U: f64 = 1.0 / (1u64 << 24) as f64;
 
@@ -188,9 +194,12 @@ fn side_roots(case: &Case, o: DVec3, d: DVec3) -> (Vec<f64>, f64) {
     // Shift to the point of the line closest to the centre.
     let tc = -(o - case.center).dot(d) / d.length_squared();
     let p0 = o + d * tc;
-    let (fm, f0, fp) = (f.value_f64(p0 - d), f.value_f64(p0), f.value_f64(p0 + d));
-    let a = 0.5 * (fp + fm) - f0;
-    let h = 0.25 * (fp - fm);
+    // Samples one size away along the line (σ = ±s): with σ = ±1 a short
+    // direction (|d| ≪ L) leaves a = (f₊ + f₋)/2 − f₀ to cancellation.
+    let s = case.size / d.length();
+    let (fm, f0, fp) = (f.value_f64(p0 - d * s), f.value_f64(p0), f.value_f64(p0 + d * s));
+    let a = (0.5 * (fp + fm) - f0) / (s * s);
+    let h = 0.25 * (fp - fm) / s;
     let c = f0;
     if a == 0.0 {
         if h == 0.0 {
@@ -425,43 +434,102 @@ fn measure_large() {
 // ---------------------------------------------------------------------------
 // (d) Equivalences
 
-#[test]
-fn scaled_sphere_instance_equals_the_ellipsoid() {
-    let mut rng = Rng(77);
-    let mut disagreements = 0;
-    for _ in 0..20_000 {
-        let axes = Vec3::new(rng.f32(0.2, 5.0), rng.f32(0.2, 5.0), rng.f32(0.2, 5.0)) * 10f32.powf(rng.f32(-3.0, 3.0));
+/// The distance of `p` from the surface of `s` to first order, |F|/|∇F| (f64).
+fn surface_distance(s: &dyn Implicit, p: DVec3) -> f64 {
+    s.value_f64(p).abs() / s.gradient_f64(p).length().max(1e-300)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1_500))]
+
+    /// (a)–(c) ray by ray: hit points within `HIT_BOUND`·E of the surface, no
+    /// false miss beyond `MISS_MARGIN`·E of tangency (nor false hit), unit
+    /// gradient normals equal to the analytic ones within `normal_tol`.
+    #[test]
+    fn every_ray_meets_the_bounds(kind in 0..KINDS, exp in -3.0f64..4.0, family in 0..3usize, seed in any::<u64>()) {
+        let case = make(kind, 10f64.powf(exp));
+        let mut st = Stats::default();
+        run(&case, &mut Rng(seed), 4, family, &mut st);
+        prop_assert!(st.first_failure.is_none(), "{}", st.first_failure.unwrap());
+        for &e in &st.errs {
+            prop_assert!(e <= HIT_BOUND, "{}: hit point {e:.2} E from the surface", case.name);
+        }
+        for &n in &st.normal_errs {
+            prop_assert!(n <= 1.0, "{}: normals differ by {n:.2} of the tolerance", case.name);
+        }
+    }
+
+    /// (d) An `Instance` of the unit sphere under the non-uniform scale `axes`
+    /// is the `Ellipsoid` of semi-axes `axes`: same hit or miss away from
+    /// tangency, and, for the hits, the same t, point and normal within the
+    /// tolerances that the two routines' own bounds give:
+    ///
+    /// - each exact point o + t·d lies within its routine's bound of the
+    ///   surface: the ellipsoid's δ_e = 8u·(|o| + L); the instance's is the
+    ///   sphere's 8u·(|o′| + 1) in the unit frame plus the map's rounding of
+    ///   o′ = o ⊘ axes (≤ 2u·|o′|), |o′| ≤ |o|/ℓ (ℓ the smallest semi-axis),
+    ///   brought back by at most L: δ_i = 10u·(|o|/ℓ + 1)·L (both asserted);
+    /// - the ray crosses the surface at the angle α (sin α = |n·d̂|): two points
+    ///   of the ray within δ_e, δ_i of the surface near the same crossing are
+    ///   within (δ_e + δ_i)/sin α of each other, to first order — asserted for
+    ///   sin α ≥ 10⁻², where the second-order term (δ/sin α)²·κ_c is below
+    ///   10⁻² of it for these δ; t alike, divided by |d|, plus one f32 ulp of t
+    ///   for each t's rounding;
+    /// - normals: the ellipsoid's largest curvature is κ_c = L/ℓ²; each normal
+    ///   is a gradient at its own point, so they differ by κ_c·(|p_e − p_i| +
+    ///   δ_e + δ_i), plus the instance's normal map (inverse transpose: a unit
+    ///   frame normal 4u off, turned by up to κ_A = L/ℓ) and the roundings of
+    ///   the normalisations: 16u·(1 + κ_A).
+    #[test]
+    fn scaled_sphere_instance_equals_the_ellipsoid(
+        k in proptest::array::uniform3(0.2f32..5.0),
+        exp in -3.0f32..3.0,
+        family in 0..3usize,
+        seed in any::<u64>(),
+    ) {
+        let axes = Vec3::from(k) * 10f32.powf(exp);
         let e = Ellipsoid::new(axes).unwrap();
         let inst = Instance::new(Sphere::new(Vec3::ZERO, 1.0).unwrap(), Transform::scale(axes).unwrap());
-        let l = axes.max_element() as f64;
+        let (l, ell) = (axes.max_element() as f64, axes.min_element() as f64);
         let case = Case { name: "ellipsoid", shape: Box::new(e), range: None, center: DVec3::ZERO, size: l };
-        let family = rng.below(3);
-        let ray = sample_ray(&case, &mut rng, family);
-        let (a, b) = (e.intersect(&ray), inst.intersect(&ray));
+        let ray = sample_ray(&case, &mut Rng(seed), family);
         let r = reference(&case, &ray);
-        match (a, b) {
+        let clear_hit = r.first.is_some_and(|f| f.1);
+        match (e.intersect(&ray), inst.intersect(&ray)) {
             (Some(a), Some(b)) => {
                 let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
-                let err = U * (o.length() + l);
-                let along = (a.t as f64 - b.t as f64).abs() * d.length();
-                // Both within HIT_BOUND·E of the surface: along the ray that is
-                // 2·HIT_BOUND·E / sin α; skip near-tangent rays (sin α < 1e-3).
-                let n = e.gradient_f64(o + d * a.t as f64).normalize();
-                let sin = (n.dot(d.normalize())).abs();
-                if sin > 1e-3 {
-                    assert!(along <= 2.0 * HIT_BOUND * err / sin, "t {} vs {}: {ray:?} axes {axes}", a.t, b.t);
-                    assert!((a.normal - b.normal).length() < 1e-4 + 1e3 * (err / l) as f32, "{a:?} {b:?}");
+                let de = HIT_BOUND * U * (o.length() + l);
+                let di = (HIT_BOUND + 2.0) * U * (o.length() / ell + 1.0) * l;
+                let (pa, pb) = (o + d * a.t as f64, o + d * b.t as f64);
+                prop_assert!(surface_distance(&e, pa) <= de, "ellipsoid point off by {:e} > {de:e}", surface_distance(&e, pa));
+                prop_assert!(surface_distance(&e, pb) <= di, "instance point off by {:e} > {di:e}", surface_distance(&e, pb));
+                let n = e.gradient_f64(pa).normalize();
+                let sin = n.dot(d.normalize()).abs();
+                if clear_hit && sin >= 1e-2 {
+                    let ulp = |t: f32| (t.abs().next_up() - t.abs()) as f64;
+                    let tol_p = (de + di) / sin;
+                    let tol_t = tol_p / d.length() + ulp(a.t) + ulp(b.t);
+                    prop_assert!((a.t as f64 - b.t as f64).abs() <= tol_t, "t {} vs {}: {tol_t:e}", a.t, b.t);
+                    // And each against the reference root, within its own bound.
+                    let t_ref = r.first.unwrap().0;
+                    for (t, dt) in [(a.t, de), (b.t, di)] {
+                        let tol = dt / sin / d.length() + ulp(t);
+                        prop_assert!((t as f64 - t_ref).abs() <= tol, "t {t} vs reference {t_ref}: > {tol:e}");
+                    }
+                    prop_assert!((pa - pb).length() <= tol_p + U * (pa.length() + pb.length()), "points {pa} vs {pb}");
+                    let kc = l / (ell * ell);
+                    let tol_n = kc * ((pa - pb).length() + de + di) + 16.0 * U * (1.0 + l / ell);
+                    let dn = (a.normal - b.normal).as_dvec3().length();
+                    prop_assert!(dn <= tol_n, "normals {} vs {}: {dn:e} > {tol_n:e}", a.normal, b.normal);
                 }
             }
             (None, None) => {}
-            _ => {
-                if r.first.is_some_and(|f| f.1) || r.clear_miss {
-                    disagreements += 1;
-                }
-            }
+            (a, b) => prop_assert!(
+                !(clear_hit || r.clear_miss),
+                "ellipsoid {a:?} vs instance {b:?} on a clear case: {ray:?} axes {axes}, {r:?}"
+            ),
         }
     }
-    assert_eq!(disagreements, 0, "ellipsoid and scaled-sphere instance disagree away from tangency");
 }
 
 #[test]

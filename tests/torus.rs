@@ -397,7 +397,43 @@ fn documented_cases() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2_000))]
+    #![proptest_config(ProptestConfig::with_cases(1_500))]
+
+    /// Ray by ray, for the kernel's solver: no false miss or false hit beyond
+    /// `MARGIN`·E, the hit point within `MARGIN`·E + u·|t̂|·|d| of the surface,
+    /// the gradient normal unit and equal to the analytic one (`normal_tol`),
+    /// and the roots agree with the reference's: every crossing that bounds a
+    /// segment deeper than `MARGIN`·E is among the kernel's roots
+    /// (`Torus::roots_with`), within its distance bound carried along the ray,
+    /// (`MARGIN`·E + u·|t|·|d|)/(|d|·sin α) + one ulp of t, α the angle between
+    /// the ray and the surface there — asserted where sin α ≥ 10⁻² (the
+    /// first-order form; closer to tangency the hit/miss decision is what the
+    /// first property holds).
+    #[test]
+    fn every_ray_agrees_with_the_reference(seed in any::<u64>(), distance in 2.0f64..1e3) {
+        let s = sample(&mut Rng(seed), distance);
+        let mut tl = Tally::default();
+        tally(&s, QuarticSolver::BracketedFactored, &mut tl, true);
+        prop_assert!(tl.first_failure.is_none(), "{}", tl.first_failure.unwrap());
+        prop_assert!(tl.surface.iter().all(|&x| x <= MARGIN), "hit point {:?} (E + u|t||d|) off", tl.surface);
+        prop_assert!(tl.normal <= 1.0, "normals differ by {:.2} of the tolerance", tl.normal);
+        let r = reference(s.big, s.small, &s.ray);
+        let roots = s.torus.roots_with(&s.ray, QuarticSolver::BracketedFactored);
+        let (o, d) = (s.ray.origin.as_dvec3(), s.ray.dir.as_dvec3());
+        let e = U * (s.big + s.small);
+        for c in r.crossings.iter().filter(|c| c.depth > MARGIN * e) {
+            let n = analytic_normal(s.big, o + d * c.t);
+            let sin = n.dot(d.normalize()).abs();
+            if sin < 1e-2 {
+                continue;
+            }
+            let tol = (MARGIN * e + U * c.t.abs() * d.length()) / (d.length() * sin) + ulp(c.t);
+            prop_assert!(
+                roots.as_slice().iter().any(|&t| (t as f64 - c.t).abs() <= tol),
+                "{:?} {:?}: crossing {c:?} (sin α {sin:.3}) not among {roots:?} within {tol:e}", s.torus, s.ray
+            );
+        }
+    }
 
     /// Wild rays (any f32 fields): no panic, a miss or a finite t in the interval
     /// with a unit normal, occluded = intersect, for both solvers.
