@@ -14,6 +14,8 @@ pub enum CliError {
     Input(InputError),
     /// Arguments that parse but do not make sense together.
     Usage(String),
+    /// An external engine failed or wrote something unreadable (one line).
+    Engine(String),
 }
 
 impl CliError {
@@ -40,7 +42,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Input(e) => write!(f, "{e}"),
-            CliError::Usage(m) => f.write_str(m),
+            CliError::Usage(m) | CliError::Engine(m) => f.write_str(m),
         }
     }
 }

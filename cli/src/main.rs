@@ -1,7 +1,8 @@
 //! `lancer`: the command-line face of the kernel.
 //!
 //! Every failure is one line on stderr, `lancer: error: FILE[:LINE]: cause`, and
-//! exit status 2 (usage errors too, as clap reports them). Success is status 0.
+//! exit status 2 (usage errors too, as clap reports them). Success is status 0;
+//! `lancer verify` exits 1 when the engine it scores has a defect.
 
 mod accuracy;
 mod bench;
@@ -14,6 +15,7 @@ mod raygen;
 mod render;
 mod soft_shadows;
 mod trace;
+mod verify;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +43,9 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Soft-shadow benchmark: penumbra RMSE against time per area-light strategy and sample count.
     SoftShadows(soft_shadows::SoftShadowArgs),
+    /// Score any engine (a command reading an OBJ and a ray file, writing a hit
+    /// file) on adversarial suites with f64 reference answers; exit 1 on a defect.
+    Verify(verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +58,10 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::SoftShadows(args) => soft_shadows::run(&args),
+        Command::Verify(args) => match verify::run(&args) {
+            Ok(true) => return ExitCode::from(verify::EXIT_DEFECTS),
+            other => other.map(|_| ()),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -11,10 +11,12 @@
 use crate::engine::{Engine, parse_engine};
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use lancer::accel::AccelStats;
-use lancer::io::{HitRecord, encode_hits, encode_occlusion, read_rays};
+use lancer::accel::{AccelStats, Accelerated, BspConfig, BspNaive};
+use lancer::glam::Vec3;
+use lancer::io::{HitRecord, encode_hits, encode_occlusion, load_obj, read_rays};
 use lancer::scene::load_scene_or_mesh;
-use lancer::{Ray, Shape};
+use lancer::variants::TriangleVariant;
+use lancer::{Hit, Ray, Shape, TriangleMesh};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -41,6 +43,40 @@ pub struct TraceArgs {
     /// `embree-fast` (an .obj mesh only; needs the `embree` feature).
     #[arg(long, default_value = "auto", value_parser = parse_engine)]
     accel: Engine,
+    /// A deliberately weakened engine over an OBJ mesh — brute force with a weaker
+    /// triangle test (mt-exclusive, mt-inclusive, mt-fma, ...), or `bsp-naive` (the
+    /// BSP with the lecture's unfixed traversal): what `lancer verify` must catch.
+    #[arg(long, hide = true, value_parser = parse_variant)]
+    variant: Option<Weakened>,
+}
+
+/// A weakened engine for `lancer trace --variant`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Weakened {
+    /// Brute force with this triangle test.
+    Triangle(TriangleVariant),
+    /// [`BspNaive`]: the lecture's BSP traversal, which returns the near child's hit
+    /// even when it lies beyond the splitting plane.
+    BspNaive,
+}
+
+impl Weakened {
+    fn name(self) -> &'static str {
+        match self {
+            Weakened::Triangle(v) => v.name(),
+            Weakened::BspNaive => "bsp-naive",
+        }
+    }
+}
+
+fn parse_variant(name: &str) -> Result<Weakened, String> {
+    if name == "bsp-naive" {
+        return Ok(Weakened::BspNaive);
+    }
+    TriangleVariant::ALL.into_iter().find(|v| v.name() == name).map(Weakened::Triangle).ok_or_else(|| {
+        let names: Vec<&str> = TriangleVariant::ALL.iter().map(|v| v.name()).chain(["bsp-naive"]).collect();
+        format!("unknown variant `{name}` (expected one of: {})", names.join(", "))
+    })
 }
 
 /// The query `lancer trace` answers.
@@ -63,6 +99,9 @@ impl Query {
 
 /// Runs `lancer trace`.
 pub fn run(args: &TraceArgs) -> Result<(), CliError> {
+    if let Some(variant) = args.variant {
+        return run_variant(args, variant);
+    }
     match args.accel {
         Engine::Lancer(kind) => {
             let scene = load_scene_or_mesh(&args.scene, kind)?;
@@ -72,6 +111,56 @@ pub fn run(args: &TraceArgs) -> Result<(), CliError> {
         }
         Engine::Embree(mode) => embree(args, mode),
     }
+}
+
+/// `lancer trace --variant V`: a weakened engine, same output formats (no JSON
+/// figures: it is not a benchmark).
+fn run_variant(args: &TraceArgs, variant: Weakened) -> Result<(), CliError> {
+    let mesh = load_obj(&args.scene)?;
+    let rays = read_rays(&args.rays)?;
+    let triangles = mesh.triangle_count();
+    let answers: Vec<Option<Hit>> = match variant {
+        Weakened::Triangle(v) => rays.iter().map(|ray| brute_force(&mesh, v, ray)).collect(),
+        Weakened::BspNaive => {
+            let bsp: Accelerated<_, BspNaive> = Accelerated::with_config(mesh, &BspConfig::default());
+            match args.query {
+                Query::Closest => rays.iter().map(|r| bsp.intersect(r)).collect(),
+                // The naive search's occlusion answer, as BspNaive gives it.
+                Query::Occluded => rays
+                    .iter()
+                    .map(|r| bsp.occluded(r).then_some(Hit { t: 0.0, prim: 0, u: 0.0, v: 0.0, normal: Vec3::Z }))
+                    .collect(),
+            }
+        }
+    };
+    let bytes = match args.query {
+        Query::Closest => encode_hits(&answers.iter().map(|h| HitRecord::from(*h)).collect::<Vec<_>>()),
+        Query::Occluded => encode_occlusion(&answers.iter().map(Option::is_some).collect::<Vec<_>>()),
+    };
+    std::fs::write(&args.out, bytes).map_err(|e| CliError::file(&args.out, e))?;
+    println!(
+        "{} ({}) {} rays against {} triangles, wrote {}",
+        args.query.name(),
+        variant.name(),
+        rays.len(),
+        triangles,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// The closest hit over all triangles with a (weaker) triangle test.
+fn brute_force(mesh: &TriangleMesh, variant: TriangleVariant, ray: &Ray) -> Option<Hit> {
+    let mut best: Option<(f32, u32, f32, f32)> = None;
+    for i in 0..mesh.triangle_count() {
+        let [a, b, c] = mesh.triangle(i);
+        if let Some((t, u, v)) = variant.intersect(a, b, c, ray)
+            && best.is_none_or(|h| t < h.0)
+        {
+            best = Some((t, i as u32, u, v));
+        }
+    }
+    best.map(|(t, prim, u, v)| Hit { t, prim, u, v, normal: Vec3::Z })
 }
 
 #[cfg(feature = "embree")]

@@ -180,6 +180,36 @@ impl ClosedMesh {
         out
     }
 
+    /// A random point of a shared edge (as [`ClosedMesh::aimed_rays`] draws them)
+    /// with its star, the union of the end vertices' fans.
+    pub fn edge_target(&self, rng: &mut Rng) -> Option<(Vec3, Patch)> {
+        let [ia, ib] = *self.edges.get(rng.below(self.edges.len()))?;
+        let (a, b) = (self.mesh.positions()[ia as usize], self.mesh.positions()[ib as usize]);
+        let target = a.lerp(b, edge_param(rng));
+        let mut star = self.fans[ia as usize].clone();
+        star.extend(&self.fans[ib as usize]);
+        Some((target, self.patch(&star)))
+    }
+
+    /// Whether the line from `origin` through `target` crosses every face of
+    /// `patch` from the same side with |d̂·n| ≥ 0.2, and the origin is far enough
+    /// from the target (16u of its distance over that sine) for the crossing to lie
+    /// ahead of it.
+    pub fn transversal(&self, origin: Vec3, target: Vec3, patch: &Patch) -> bool {
+        let v = target.as_dvec3() - origin.as_dvec3();
+        let dist = v.length();
+        if !(dist > 0.0) || patch.faces.is_empty() {
+            return false;
+        }
+        let off = 4.0 * U * target.as_dvec3().length();
+        if !(dist > 2.0 * (off + 4.0 * U * dist) / MIN_SIN) {
+            return false;
+        }
+        let dn = v / dist;
+        let s0 = dn.dot(self.normals[patch.faces[0] as usize]).signum();
+        patch.faces.iter().all(|&f| s0 * dn.dot(self.normals[f as usize]) >= MIN_SIN)
+    }
+
     /// One transversal ray at `target` (`off`: the target's distance from the exact
     /// surface point), or `None` after a few tries. The line's crossing of the star
     /// lies within R = (off + 4u·|target − o|)/MIN_SIN of the target; the origin is

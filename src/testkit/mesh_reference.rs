@@ -32,23 +32,50 @@ pub struct ClosestReference {
     /// The triangle hit, when one triangle is certainly the closest (`None` for a
     /// patch hit or a tie).
     pub prim: Option<u32>,
+    /// |cos θ| between the ray and the closest triangle's normal (the smallest over
+    /// a patch's faces; 1 without a hit).
+    pub cos: f64,
+    /// Whether some triangle is certainly hit in the interval (the occlusion
+    /// query's answer even when the closest one is too close to call).
+    pub any_certain_hit: bool,
 }
 
 impl ClosestReference {
-    const TOO_CLOSE: ClosestReference = ClosestReference { reference: Reference::TOO_CLOSE, prim: None };
+    fn new(reference: Reference, prim: Option<u32>, cos: f64) -> ClosestReference {
+        ClosestReference { reference, prim, cos, any_certain_hit: false }
+    }
 }
 
-/// Per-triangle data for fast certain-miss rejection, and the reference query.
+/// Per-triangle data for fast certain-miss rejection, the mesh's edge adjacency,
+/// and the reference query.
 #[derive(Clone, Debug)]
 pub struct MeshReference {
     tris: Vec<[Vec3; 3]>,
     /// Centroid and radius (f64) of each triangle's bounding sphere.
     spheres: Vec<(DVec3, f64)>,
+    /// `across[i][k]`: for the edge of triangle i opposite its vertex k, shared with
+    /// exactly one other triangle (by vertex index), that triangle's vertex off the
+    /// edge; `None` for a boundary edge (or one of three or more faces).
+    across: Vec<[Option<Vec3>; 3]>,
 }
 
+/// f32 unit roundoff 2⁻²⁴.
+const U: f64 = 1.0 / (1u64 << 24) as f64;
+
+/// Relative margin by which a line must miss a triangle's bounding sphere for the
+/// triangle to be skipped: 10⁻⁴ ≈ 1700u of the distance, far beyond the f32
+/// position blur of any engine (a few u·|v − o| per vertex, see [`edge_band`]).
+const FAR_MARGIN: f64 = 1e-4;
+
 impl MeshReference {
-    /// The reference for a triangle list (triangle i is primitive i).
+    /// The reference for a triangle list (triangle i is primitive i, every edge a
+    /// boundary edge).
     pub fn new(tris: Vec<[Vec3; 3]>) -> MeshReference {
+        let across = std::vec![[None; 3]; tris.len()];
+        Self::with_adjacency(tris, across)
+    }
+
+    fn with_adjacency(tris: Vec<[Vec3; 3]>, across: Vec<[Option<Vec3>; 3]>) -> MeshReference {
         let spheres = tris
             .iter()
             .map(|t| {
@@ -58,12 +85,69 @@ impl MeshReference {
                 (c, r)
             })
             .collect();
-        MeshReference { tris, spheres }
+        MeshReference { tris, spheres, across }
     }
 
-    /// The reference for a mesh's triangles.
+    /// The reference for a mesh's triangles; an edge shared by exactly two
+    /// triangles (by vertex index) is not a boundary edge.
     pub fn from_mesh(mesh: &TriangleMesh) -> MeshReference {
-        MeshReference::new((0..mesh.triangle_count()).map(|i| mesh.triangle(i)).collect())
+        let mut faces: std::collections::HashMap<[u32; 2], Vec<(u32, usize)>> = std::collections::HashMap::new();
+        for (i, t) in mesh.indices().iter().enumerate() {
+            for k in 0..3 {
+                let (p, q) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                faces.entry([p.min(q), p.max(q)]).or_default().push((i as u32, k));
+            }
+        }
+        let across = mesh
+            .indices()
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                core::array::from_fn(|k| {
+                    let (p, q) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                    match faces[&[p.min(q), p.max(q)]].as_slice() {
+                        [(f, kf), (g, kg)] => {
+                            let (other, k_other) = if *f as usize == i { (*g, *kg) } else { (*f, *kf) };
+                            Some(mesh.triangle(other as usize)[k_other])
+                        }
+                        _ => None,
+                    }
+                })
+            })
+            .collect();
+        Self::with_adjacency((0..mesh.triangle_count()).map(|i| mesh.triangle(i)).collect(), across)
+    }
+
+    /// Whether the line passes within the f32 blur of an *open* edge of triangle
+    /// `i`, near the triangle: every edge function at least −band on the inner side
+    /// and an open one within ±band ([`edge_band`]). An edge is open when it is a
+    /// boundary edge, or a shared edge *folded* as seen along the ray (both faces'
+    /// third vertices on the same side of it: a silhouette edge), or one whose
+    /// neighbour's third vertex lies within the band of it (a face seen edge-on).
+    /// There no f32 routine can be held to hit or miss: even a watertight one
+    /// decides by the f32 sign of that edge function, which its rounding can flip.
+    /// A shared edge that is not folded has no such band: a line near it crosses
+    /// one of its two faces, and watertightness is exactly what is scored.
+    fn blurred(&self, i: usize, r: &reference::TriangleReference, o: DVec3, d: DVec3) -> bool {
+        let v = self.tris[i].map(|v| v.as_dvec3());
+        let a = v.map(|v| v - o);
+        let band: [f64; 3] = core::array::from_fn(|k| edge_band(a, d, k));
+        let s = if r.w[0] + r.w[1] + r.w[2] < 0.0 { -1.0 } else { 1.0 };
+        if !(0..3).all(|k| s * r.w[k] > -band[k]) {
+            return false;
+        }
+        (0..3).any(|k| {
+            if (s * r.w[k]).abs() > band[k] {
+                return false;
+            }
+            let Some(x) = self.across[i][k] else { return true };
+            // The edge functions of the third vertices (vₖ and the neighbour's) for
+            // the edge (vᵢ, vⱼ), projected along d.
+            let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+            let side = |x: DVec3| d.dot((q - p).cross(x - p));
+            let (mine, theirs) = (side(v[k]), side(x.as_dvec3()));
+            mine * theirs >= 0.0 || theirs.abs() <= band[k]
+        })
     }
 
     /// The triangles.
@@ -71,14 +155,14 @@ impl MeshReference {
         &self.tris
     }
 
-    /// Whether the line of `ray` certainly misses triangle `i`'s bounding sphere
-    /// (distance from its centre beyond the radius by far more than the f64
-    /// rounding of the distance, ~4u₆₄·|c − o|).
+    /// Whether the line of `ray` certainly misses triangle `i`'s bounding sphere,
+    /// with room for any f32 engine's blur: by [`FAR_MARGIN`] of the distance (the
+    /// f64 rounding of the distance, ~4u₆₄·|c − o|, is far below it).
     fn certainly_far(&self, i: usize, o: DVec3, d: DVec3, d_len: f64) -> bool {
         let (c, r) = self.spheres[i];
         let f = c - o;
         let dist = f.cross(d).length() / d_len;
-        dist > r * (1.0 + 1e-9) + 1e-12 * f.length()
+        dist > r * (1.0 + 1e-9) + FAR_MARGIN * (f.length() + r)
     }
 
     /// The reference closest hit of `ray`; `patch` (faces around the ray's target)
@@ -91,7 +175,7 @@ impl MeshReference {
     /// changes neither hit/miss nor t).
     pub fn closest(&self, ray: &Ray, patch: Option<&Patch>) -> ClosestReference {
         if !ray.is_valid() {
-            return ClosestReference { reference: Reference::MISS, prim: None };
+            return ClosestReference::new(Reference::MISS, None, 1.0);
         }
         let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
         let d_len = d.length();
@@ -104,19 +188,26 @@ impl MeshReference {
                 continue;
             }
             let [a, b, c] = self.tris[i];
-            let r = reference::triangle(a, b, c, ray).reference;
+            let tr = reference::triangle(a, b, c, ray);
+            let r = tr.reference;
+            let blurred = r.verdict != Verdict::TooClose && self.blurred(i, &tr, o, d);
             match r.verdict {
-                Verdict::Miss => {}
-                Verdict::Hit => consider(&mut best, ClosestReference { reference: r, prim: Some(i as u32) }),
-                Verdict::TooClose => undecided.push(plane_t(self.tris[i], o, d)),
+                Verdict::Miss if !blurred => {}
+                Verdict::Hit if !blurred => {
+                    consider(&mut best, ClosestReference::new(r, Some(i as u32), cos_to(self.tris[i], d)));
+                }
+                _ => undecided.push(plane_t(self.tris[i], o, d)),
             }
         }
         if let Some(p) = patch {
             let tris: Vec<[Vec3; 3]> = p.faces.iter().map(|&f| self.tris[f as usize]).collect();
             let r = reference::triangle_patch(&tris, &p.interior, ray);
+            let cos = tris.iter().map(|t| cos_to(*t, d)).fold(1.0, f64::min);
             match r.verdict {
                 Verdict::Miss => {}
-                Verdict::Hit => consider(&mut best, ClosestReference { reference: r, prim: None }),
+                Verdict::Hit => {
+                    consider(&mut best, ClosestReference::new(r, None, cos));
+                }
                 Verdict::TooClose => {
                     undecided.extend(tris.iter().map(|t| plane_t(*t, o, d)));
                 }
@@ -126,15 +217,58 @@ impl MeshReference {
         // An undecided plane clearly outside the interval cannot matter.
         let slack = |t: f64| 1e-9 * t.abs();
         let relevant = |t: f64| !t.is_finite() || (t > t_min - slack(t) && t < t_max + slack(t));
+        let too_close = ClosestReference {
+            any_certain_hit: best.is_some(),
+            ..ClosestReference::new(Reference::TOO_CLOSE, None, 1.0)
+        };
         match best {
-            None if undecided.iter().any(|&t| relevant(t)) => ClosestReference::TOO_CLOSE,
-            None => ClosestReference { reference: Reference::MISS, prim: None },
-            Some(b) => {
-                let before = |t: f64| relevant(t) && !(t >= b.reference.t - 1e-9 * b.reference.t.abs());
-                if undecided.iter().any(|&t| before(t)) { ClosestReference::TOO_CLOSE } else { b }
+            None if undecided.iter().any(|&t| relevant(t)) => too_close,
+            None => ClosestReference::new(Reference::MISS, None, 1.0),
+            Some(mut b) => {
+                let t = b.reference.t;
+                let before = |u: f64| relevant(u) && !(u >= t - slack(t));
+                if undecided.iter().any(|&u| before(u)) {
+                    return too_close;
+                }
+                b.any_certain_hit = true;
+                b
             }
         }
     }
+}
+
+/// The f32 blur of the edge function w_k = d·((vᵢ − o) × (vⱼ − o)) of the edge
+/// (vᵢ, vⱼ) opposite vₖ, given aᵢ = vᵢ − o (a⊥: the part of a across d):
+/// u·|d|·(32·(|aᵢ||aⱼ⊥| + |aⱼ||aᵢ⊥|) + 4·(|aᵢ| + |aⱼ|)·|vᵢ − vⱼ|).
+///
+/// Why: w_k = |d|·(aᵢ⊥ × aⱼ⊥)·d̂ depends on the vertices only across the ray, so
+/// moving aᵢ by δᵢ moves it by ≤ |d|·(|δᵢ||aⱼ⊥| + |δⱼ||aᵢ⊥|). An f32 routine forms
+/// vᵢ − o (off by u|aᵢ|); the watertight test (Woop et al. 2013) then shears it
+/// (factors ≤ 1: ≤ 7u|aᵢ| per sheared coordinate, √3|a⊥| the sheared size) and
+/// rounds e = cₓb_y − c_yb_x three times: |δw| ≤ 27u·|d|·(|aᵢ||aⱼ⊥| + |aⱼ||aᵢ⊥|)
+/// to first order — as if each vertex moved by 27u of its distance. Plücker forms
+/// (Embree's robust mode) and Möller–Trumbore also round cross products of an
+/// edge with a vertex, a few u·|d|·(|aᵢ| + |aⱼ|)·|vᵢ − vⱼ| more (the second term;
+/// it matters only for edges nearly along the ray). In distance across the ray
+/// this is ≈ 40u·|a| for a line near an edge: a few tens of f32 ulps of the
+/// vertices' distance, and ≥ 10⁵ times the f64 reference's own bound (16u₆₄·
+/// |d||aᵢ||aⱼ|) at the suites' distances, so it is the f32 blur that it marks.
+fn edge_band(a: [DVec3; 3], d: DVec3, k: usize) -> f64 {
+    let d_len = d.length();
+    let dn = d / d_len;
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let perp = |v: DVec3| (v - dn * v.dot(dn)).length();
+    let (li, lj) = (a[i].length(), a[j].length());
+    U * d_len * (32.0 * (li * perp(a[j]) + lj * perp(a[i])) + 4.0 * (li + lj) * (a[i] - a[j]).length())
+}
+
+/// |cos θ| between the ray direction and the triangle's normal (f64; 0 for a
+/// zero-area triangle).
+fn cos_to(t: [Vec3; 3], d: DVec3) -> f64 {
+    let p = t.map(Vec3::as_dvec3);
+    let n = (p[1] - p[0]).cross(p[2] - p[0]);
+    let den = n.length() * d.length();
+    if den > 0.0 { (n.dot(d) / den).abs() } else { 0.0 }
 }
 
 /// Keeps the closer of two certain hits; a tie (within either's bound) keeps the
@@ -149,6 +283,7 @@ fn consider(best: &mut Option<ClosestReference>, c: ClosestReference) {
             if tie {
                 keep.prim = None;
                 keep.reference.t_err = keep.reference.t_err.max(other.reference.t_err);
+                keep.cos = keep.cos.min(other.cos);
             }
             keep
         }
@@ -181,5 +316,34 @@ mod tests {
         assert_eq!(m.closest(&Ray { t_max: 1.5, ..ray }, None).reference.verdict, Verdict::Miss);
         let edge = Ray::new(Vec3::new(0.5, -1.0, 1.0), -Vec3::Z);
         assert_eq!(m.closest(&edge, None).reference.verdict, Verdict::TooClose);
+    }
+
+    #[test]
+    fn a_folded_shared_edge_is_blurred_an_unfolded_one_is_not() {
+        // Two faces on the edge (0,0,0)–(0,1,0); the ray (along −z) passes 10⁻⁹ to
+        // the left of it — certain for the f64 reference, far inside any f32 blur.
+        let edge = [Vec3::ZERO, Vec3::Y];
+        let ray = Ray::new(Vec3::new(-1e-9, 0.5, 5.0), -Vec3::Z);
+        let mesh = |third_b: Vec3| {
+            let positions = std::vec![edge[0], edge[1], Vec3::new(1.0, 0.5, 0.1), third_b];
+            TriangleMesh::new(positions, std::vec![[0, 1, 2], [1, 0, 3]]).unwrap()
+        };
+        // Folded (a wedge opening to +x, both third vertices on one side as seen
+        // along the ray): a watertight f32 test may hit both faces or neither.
+        let folded = MeshReference::from_mesh(&mesh(Vec3::new(1.0, 0.5, -0.1)));
+        assert_eq!(folded.closest(&ray, None).reference.verdict, Verdict::TooClose);
+        // As a soup (boundary edges) the same.
+        let soup = MeshReference::new((0..2).map(|i| mesh(Vec3::new(1.0, 0.5, -0.1)).triangle(i)).collect());
+        assert_eq!(soup.closest(&ray, None).reference.verdict, Verdict::TooClose);
+        // Unfolded (the second face on the other side): the line crosses it, and
+        // a test that misses both faces leaks.
+        let flat = MeshReference::from_mesh(&mesh(Vec3::new(-1.0, 0.5, -0.1)));
+        let r = flat.closest(&ray, None);
+        assert_eq!((r.reference.verdict, r.prim), (Verdict::Hit, Some(1)));
+        // Far from the edge (10⁻³ off, beyond the band ≈ 40u·5): decided, folded too.
+        let off = Ray::new(Vec3::new(1e-3, 0.5, 5.0), -Vec3::Z);
+        assert_eq!(folded.closest(&off, None).reference.verdict, Verdict::Hit);
+        let off = Ray::new(Vec3::new(-1e-3, 0.5, 5.0), -Vec3::Z);
+        assert_eq!(folded.closest(&off, None).reference.verdict, Verdict::Miss);
     }
 }

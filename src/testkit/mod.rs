@@ -16,7 +16,8 @@
 //! | [`check_sphere_intersector`] | sphere hit/miss and t vs [`reference::sphere`](crate::reference::sphere), far from the sphere too |
 //! | [`check_refraction`] | Snell, unit length, coplanarity, far side, total internal reflection |
 //!
-//! Strategies are in [`strategies`].
+//! Strategies are in [`strategies`]; [`suite`] generates the adversarial ray sets
+//! with reference answers that `lancer verify` runs against any engine.
 //!
 //! # Example: a naive Möller–Trumbore leaks
 //!
@@ -64,6 +65,7 @@ mod mesh_reference;
 mod report;
 mod rng;
 pub mod strategies;
+pub mod suite;
 
 pub use check_accel::{check_accel_against_brute, check_intersector_against_brute};
 pub use check_refraction::{RefractionCase, check_refraction};
