@@ -102,10 +102,19 @@ impl<S: Shape> Shape for Instance<S> {
         }
     }
 
-    /// The object's bound at the object-space point, plus the rounding of
-    /// mapping p there (γ(4)·(‖L⁻¹‖·|p| + |t⁻¹|), L⁻¹, t⁻¹ the inverse's linear
-    /// part and translation), brought back by ‖L‖ (Frobenius norms, ≥ the
-    /// largest stretch), widened by 8κu for the inverse's own rounding.
+    /// The object's bound at the object-space image of p, brought back by
+    /// ‖L‖ (Frobenius norm, ≥ the largest stretch; L the linear part), plus
+    /// the roundings of the maps, widened by 8κu for the inverse's own
+    /// rounding (κ = ‖L‖·‖L⁻¹‖).
+    ///
+    /// p goes to the object frame in f64 ([`Transform::point_to_object_f64`])
+    /// and is rounded once there, so the object sees p's own distance from the
+    /// surface (the world rounding of the hit point, ~u·|p|, over the map),
+    /// not the f32 map's cancellation (~u·‖L⁻¹‖·|p|: for a shape far from the
+    /// world origin, many times its small features). The mapping terms: that
+    /// rounding of po (measured), the spawned ray's origin mapped the same way
+    /// by `intersect` (u·|o′|, o′ ≈ po, doubled for the offset), and the f64
+    /// sums (γ₆₄(4) of the terms).
     fn spawn_error(&self, p: Vec3, hit: &Hit) -> Option<f32> {
         let inv = self.transform.inverse_matrix();
         let fwd = self.transform.matrix();
@@ -113,12 +122,15 @@ impl<S: Shape> Shape for Instance<S> {
             (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()) as f64
         };
         let (n_inv, n_fwd) = (crate::float::sqrt_f64(frob(&inv.matrix3)), crate::float::sqrt_f64(frob(&fwd.matrix3)));
-        let po = inv.transform_point3(p);
-        let e_map = crate::numeric::gamma(4) as f64
-            * (n_inv * p.as_dvec3().length() + Vec3::from(inv.translation).as_dvec3().length());
+        let po64 = self.transform.point_to_object_f64(p);
+        let po = po64.as_vec3();
+        let u = crate::numeric::UNIT_ROUNDOFF as f64;
+        let u64 = f64::EPSILON / 2.0;
+        let terms = n_inv * p.as_dvec3().length() + Vec3::from(inv.translation).as_dvec3().length();
+        let e_map = (po64 - po.as_dvec3()).length() + 2.0 * u * po.as_dvec3().length() + 8.0 * u64 * terms;
         let e_obj = self.shape.spawn_error(po, hit)? as f64;
         let kappa = n_inv * n_fwd;
-        crate::shape::bound_f32(n_fwd * (e_obj + e_map) * (1.0 + 8.0 * kappa * crate::numeric::UNIT_ROUNDOFF as f64))
+        crate::shape::bound_f32(n_fwd * (e_obj + e_map) * (1.0 + 8.0 * kappa * u))
     }
 
     fn shading_normal(&self, hit: &Hit) -> Vec3 {

@@ -127,15 +127,32 @@ impl Transform {
     }
 
     /// A world-space ray in object space: same `t` interval, direction *not*
-    /// renormalised, so hit parameters carry over unchanged.
+    /// renormalised, so hit parameters carry over unchanged. The origin is
+    /// mapped by [`Transform::point_to_object_f64`] and rounded once: within
+    /// u·|o′| of its exact image (o′ the object-space origin), where the f32
+    /// product would be off by ~u·‖M⁻¹‖·|o| — for an object far from the world
+    /// origin, the cancellation of the inverse's translation against M⁻¹·o
+    /// would cost its whole distance in ulps.
     #[inline]
     pub fn ray_to_object(&self, ray: &Ray) -> Ray {
         Ray {
-            origin: self.inv.transform_point3(ray.origin),
+            origin: self.point_to_object_f64(ray.origin).as_vec3(),
             t_min: ray.t_min,
             dir: self.inv.transform_vector3(ray.dir),
             t_max: ray.t_max,
         }
+    }
+
+    /// World point to object space by the (f32) inverse, in f64: the products
+    /// of f32 entries and coordinates are exact, the three sums per coordinate
+    /// within γ₆₄(3) of the sum of the terms' magnitudes.
+    #[inline]
+    pub fn point_to_object_f64(&self, p: Vec3) -> DVec3 {
+        let m = &self.inv.matrix3;
+        let p = p.as_dvec3();
+        let (x, y, z) =
+            (Vec3::from(m.x_axis).as_dvec3(), Vec3::from(m.y_axis).as_dvec3(), Vec3::from(m.z_axis).as_dvec3());
+        x * p.x + y * p.y + z * p.z + Vec3::from(self.inv.translation).as_dvec3()
     }
 }
 
