@@ -19,7 +19,8 @@ use lancer::variants::quadric::{
     coefficient_qform_roots as quadric_qform_roots, ellipsoid_coefficients, textbook_roots as quadric_textbook_roots,
 };
 use lancer::variants::sphere::{
-    coefficient_qform_roots, f64_offset_roots, first_in_interval, perpendicular_textbook_roots, textbook_roots,
+    coefficient_qform_roots, f64_offset_roots, first_in_interval, perpendicular_qform_f32_roots,
+    perpendicular_textbook_roots, textbook_roots,
 };
 use lancer::variants::triangle::{EdgeRule, moller_trumbore, moller_trumbore_fma};
 use lancer::variants::{
@@ -147,6 +148,9 @@ fn bench_all(c: &mut Criterion) {
             }
             SphereVariant::F64Offset => {
                 run(&mut g, v.name(), &pairs, |(s, r)| first_in_interval(f64_offset_roots(s, r), r))
+            }
+            SphereVariant::PerpendicularQformF32 => {
+                run(&mut g, v.name(), &pairs, |(s, r)| first_in_interval(perpendicular_qform_f32_roots(s, r), r))
             }
             SphereVariant::Kernel => run(&mut g, v.name(), &pairs, |(s, r)| first_in_interval(s.roots(r), r)),
         }

@@ -18,14 +18,17 @@ use proptest::prelude::*;
 const U: f64 = 1.0 / (1u64 << 24) as f64;
 
 /// Documented hit-point bound: |‖o + t·d − c‖ − r| ≤ HIT_BOUND·u·(‖o − c‖ + r), for
-/// the exact point from the kernel's f32 t. Measured max 5.5 (see the report test).
+/// the exact point from the kernel's f32 t. Measured max 0.99 since the kernel
+/// solves in f64 and rounds t once (5.5 with its former f32 forms; see the
+/// report test).
 const HIT_BOUND: f64 = 8.0;
 
 /// Documented no-false-miss margin: the kernel hits whenever l < r − MISS_MARGIN·u·‖o − c‖.
-/// The perpendicular offset l is formed from f (one rounding, ≤ u‖f‖ per coordinate)
-/// and d·(f·d / d·d) (≲ 2u‖f‖), so its error is ≲ u‖f‖; measured max deficit of a
-/// miss 1.14 u‖f‖.
-const MISS_MARGIN: f64 = 2.0;
+/// The perpendicular offset l is formed in f64 from the exact f = o − c and
+/// d·(f·d / d·d), so its error is ≲ 6u₆₄‖f‖ = 6·2⁻²⁹·u‖f‖; the margin 2⁻²⁰·u‖f‖
+/// leaves a factor ~80 (in f32 the same forms needed 2u‖f‖: measured deficit
+/// of a miss up to 1.14 u‖f‖).
+const MISS_MARGIN: f64 = 1.0 / (1u64 << 20) as f64;
 
 /// ‖n‖ = 1 within 4u: try_normalize is a squared length (γ(3), i.e. 1.5u in the
 /// length), a square root, a reciprocal and a multiply, ≈ 3u; measured 2.9u.

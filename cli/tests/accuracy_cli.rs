@@ -60,7 +60,7 @@ fn sphere_at_1e4_writes_every_output_and_shows_the_textbook_misses() {
 
     let rows = parse_csv(&std::fs::read_to_string(&csv).unwrap());
     let names: Vec<&str> = rows.iter().map(|r| r["variant"].as_str()).collect();
-    assert_eq!(names, ["textbook", "coeff-kahan-qform", "perp-textbook", "f64-offset", "kernel"]);
+    assert_eq!(names, ["textbook", "coeff-kahan-qform", "perp-textbook", "f64-offset", "perp-qform-f32", "kernel"]);
     let get = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
     for r in &rows {
         assert_eq!(r["dist"], "dist-1e4");

@@ -21,7 +21,8 @@
 //! themselves are uncertain, and a t error of a few f32 ulps is measured to
 //! ~10⁻⁷ ulp at any distance/size ratio the harness uses (1 to 10⁵): e.g. at
 //! |o − c|/r = 10⁵ the sphere's decision band is 16·u₆₄·|o − c| ≈ 2·10⁻¹⁰·r,
-//! against the f32 kernel's 2u·|o − c| ≈ 10⁻²·r. Where f64 alone would not do —
+//! against the sphere's f32 forms' 2u·|o − c| ≈ 10⁻²·r (the kernel's, in f64, is
+//! ~6u₆₄·|o − c|). Where f64 alone would not do —
 //! the quadratic's discriminant, where b² and 4ac cancel completely — the
 //! reference is exact instead (see [`discriminant`]). The bounds assume no f64
 //! overflow or underflow, i.e. magnitudes within ~10⁻⁷⁰..10⁷⁰, which every f32

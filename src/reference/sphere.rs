@@ -109,7 +109,7 @@ mod tests {
 
     #[test]
     fn a_far_grazing_ray_is_decided_and_its_bound_is_far_below_an_f32_ulp() {
-        // |f|/r = 1e5, l ≈ r(1 − 1e-6): the f32 kernel's own decision band is
+        // |f|/r = 1e5, l ≈ r(1 − 1e-6): the f32 forms' own decision band is
         // 2u·|f| ≈ 1.2e-2·r; the reference's is 16u₆₄·|f| ≈ 1.8e-10·r.
         let c = Vec3::new(1.0, 2.0, 3.0);
         let o = c + Vec3::new(0.0, 0.0, 1e5);

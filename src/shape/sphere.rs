@@ -2,7 +2,7 @@
 //! "Precision Improvements for Ray/Sphere Intersection" (Ray Tracing Gems, ch. 7).
 
 use super::Shape;
-use crate::float::{acos, atan2, sqrt};
+use crate::float::{acos, atan2, sqrt_f64};
 use crate::{Aabb, Hit, Ray};
 use glam::Vec3;
 
@@ -16,14 +16,24 @@ use glam::Vec3;
 /// With f = o − c, the discriminant is formed from the perpendicular offset
 /// l = f − (f·d / d·d)·d, i.e. Δ = d·d·(r² − l·l), instead of (f·d)² − d·d·(f·f − r²):
 /// the latter cancels catastrophically when |f| ≫ r, the former only loses
-/// the rounding of l, a priori ≤ γ(4)·|f|, measured ≤ 1.2u·|f|. So the f32 kernel
-/// never misses a ray whose exact perpendicular distance is below r − 2u·|f|
-/// (tested to |f|/r = 1e5 in `tests/sphere.rs`), and the exact point o + t·d at the
-/// returned t lies within 8u·(|o − c| + r) of the sphere (u = 2⁻²⁴; measured in f64
-/// by the same test: max 5.5u·(|o − c| + r) over 5·10⁶ rays of log-uniform scale,
-/// from inside, from 10⁻⁷·r above the surface and from up to 10⁵·r away). Forming
-/// that point in f32 (`Ray::at`) adds its own rounding, ≤ u·|o + t·d| per
-/// coordinate.
+/// the rounding of l. All of it is evaluated in f64 from the f32 inputs
+/// (f = o − c exactly, the products of f32 values exactly, about ten
+/// roundings of u₆₄ = 2⁻⁵³), and only the roots are rounded to f32: l is
+/// within ~6u₆₄·|f| of the exact perpendicular distance, so the kernel
+/// decides hit or miss exactly wherever the exact line passes farther than
+/// 16u₆₄·|f| from tangency (the f64 reference's own resolution; in f32 the
+/// same forms are off by ~u·|f|, which at |f|/r = 10⁴ is 6·10⁻⁴·r: 2 of
+/// 12,696 hits missed in `lancer accuracy`, 0 now), and a returned t is the
+/// f64 root (within a few u₆₄ relative, times the root's conditioning near
+/// tangency) rounded once: the exact point o + t·d lies within about
+/// u·|t|·|d| ≤ u·(|o − c| + r) of the sphere (u = 2⁻²⁴; `tests/sphere.rs`
+/// asserts 8u·(|o − c| + r), the bound of the former f32 forms, and measures
+/// max 0.99u·(|o − c| + r) over 4.8·10⁶ rays of log-uniform scale, from
+/// inside, from 10⁻⁷·r above the surface and from up to 10⁵·r away).
+/// The f32 form is kept as a variant
+/// ([`crate::variants::sphere::perpendicular_qform_f32_roots`]) for the
+/// harness. Forming the hit point in f32 (`Ray::at`) adds its own rounding,
+/// ≤ u·|o + t·d| per coordinate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
     /// Centre.
@@ -52,34 +62,28 @@ impl Sphere {
         if !ray.is_valid() {
             return None;
         }
-        // Powers of two (exact) that bring the direction's length and the radius
-        // near 1: the squares and products below then stay in the normal range for
-        // any magnitudes (with |f|/r below ~1e19), where in f32 a product of four
-        // lengths such as a·r² underflows already for |d|·r < 1e-19. The roundings
-        // are, bit for bit, those of the unscaled formulas, so the bounds above
-        // hold at every scale. For the roots τ of the scaled quadratic, t = τ·sd/sr.
-        let sd = pow2_recip(ray.dir.abs().max_element());
-        let sr = pow2_recip(self.radius);
-        let unscale = |tau: f32| (tau as f64 * sd as f64 / sr as f64) as f32;
-        let f = (ray.origin - self.center) * sr;
-        let d = ray.dir * sd;
+        // In f64 from the f32 inputs: f = o − c is exact (unless the exponents
+        // of o and c differ by more than 29: then within u₆₄|f|), and no
+        // product of four f32 lengths leaves f64's range, so no scaling.
+        let f = ray.origin.as_dvec3() - self.center.as_dvec3();
+        let d = ray.dir.as_dvec3();
         let a = d.length_squared();
         let h = f.dot(d); // half of b
         // RT Gems eq. 7.5: the perpendicular offset of the centre from the ray line.
         let l = f - d * (h / a);
-        let r = self.radius * sr;
+        let r = self.radius as f64;
         let r2 = r * r;
         let discrim = a * (r2 - l.length_squared());
-        if !(discrim >= 0.0) || !discrim.is_finite() || !a.is_finite() {
+        if !(discrim >= 0.0) || !discrim.is_finite() {
             return None;
         }
         // RT Gems eq. 7.7: q-form, no subtraction of nearly equal values.
         let c = f.length_squared() - r2;
-        let q = -(h + sqrt(discrim).copysign(h));
+        let q = -(h + sqrt_f64(discrim).copysign(h));
         if q == 0.0 {
             return Some((0.0, 0.0));
         }
-        let (t0, t1) = (unscale(c / q), unscale(q / a));
+        let (t0, t1) = ((c / q) as f32, (q / a) as f32);
         Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
     }
 
@@ -94,14 +98,6 @@ impl Sphere {
             None
         }
     }
-}
-
-/// 2^−⌊log₂ x⌋ for a positive finite `x`: the power of two that brings a normal `x`
-/// into [1, 2) (a subnormal one only part of the way, a huge one to [2, 4)).
-#[inline(always)]
-fn pow2_recip(x: f32) -> f32 {
-    let biased_exponent = ((x.to_bits() >> 23) & 0xff) as i32;
-    f32::from_bits(((254 - biased_exponent).clamp(1, 254) as u32) << 23)
 }
 
 impl Shape for Sphere {

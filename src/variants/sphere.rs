@@ -9,8 +9,9 @@
 //!   error of |f|² (≈ u·|f|², already r² at |f|/r ≈ 4000), so b² − 4a·c₀ decides
 //!   hit or miss by noise. Solving the rounded coefficients more accurately
 //!   ([`coefficient_qform_roots`]: Kahan's discriminant, q-form) does not help:
-//!   the information is gone before the solve. The kernel's perpendicular form
-//!   Δ = a·(r² − |l|²), l = f − (f·d / a)·d, only rounds l (≈ u·|f|).
+//!   the information is gone before the solve. The perpendicular form
+//!   Δ = a·(r² − |l|²), l = f − (f·d / a)·d, only rounds l (≈ u·|f| in f32,
+//!   [`perpendicular_qform_f32_roots`]; the kernel forms it in f64).
 //! - **near the surface** (c₀ ≈ 0): the root (−b + √Δ)/2a of small magnitude is a
 //!   difference of nearly equal numbers; the q-form q = −(b + sign(b)·√Δ)/2,
 //!   roots c₀/q and q/a, subtracts nothing.
@@ -29,20 +30,25 @@ pub enum SphereVariant {
     CoefficientQform,
     /// [`perpendicular_textbook_roots`]: the kernel's Δ, textbook roots.
     PerpendicularTextbook,
-    /// [`f64_offset_roots`]: the kernel's forms with f = o − c and
-    /// c₀ = |f|² − r² in f64 (a candidate improvement, not the kernel).
+    /// [`f64_offset_roots`]: the perpendicular Δ and q-form in f32 with
+    /// f = o − c and c₀ = |f|² − r² in f64.
     F64Offset,
-    /// [`Sphere::roots`]: the kernel (perpendicular Δ, q-form).
+    /// [`perpendicular_qform_f32_roots`]: the perpendicular Δ and the q-form
+    /// all in f32 (power-of-two scaled): the kernel until it moved to f64.
+    PerpendicularQformF32,
+    /// [`Sphere::roots`]: the kernel (perpendicular Δ, q-form, in f64 from the
+    /// f32 inputs, the roots rounded once).
     Kernel,
 }
 
 impl SphereVariant {
     /// Every variant, the kernel's last.
-    pub const ALL: [SphereVariant; 5] = [
+    pub const ALL: [SphereVariant; 6] = [
         SphereVariant::Textbook,
         SphereVariant::CoefficientQform,
         SphereVariant::PerpendicularTextbook,
         SphereVariant::F64Offset,
+        SphereVariant::PerpendicularQformF32,
         SphereVariant::Kernel,
     ];
 
@@ -53,6 +59,7 @@ impl SphereVariant {
             SphereVariant::CoefficientQform => "coeff-kahan-qform",
             SphereVariant::PerpendicularTextbook => "perp-textbook",
             SphereVariant::F64Offset => "f64-offset",
+            SphereVariant::PerpendicularQformF32 => "perp-qform-f32",
             SphereVariant::Kernel => "kernel",
         }
     }
@@ -65,6 +72,7 @@ impl SphereVariant {
             SphereVariant::CoefficientQform => coefficient_qform_roots(sphere, ray),
             SphereVariant::PerpendicularTextbook => perpendicular_textbook_roots(sphere, ray),
             SphereVariant::F64Offset => f64_offset_roots(sphere, ray),
+            SphereVariant::PerpendicularQformF32 => perpendicular_qform_f32_roots(sphere, ray),
             SphereVariant::Kernel => sphere.roots(ray),
         }
     }
@@ -187,6 +195,43 @@ pub fn f64_offset_roots(sphere: &Sphere, ray: &Ray) -> Option<(f32, f32)> {
         return Some((0.0, 0.0));
     }
     let (t0, t1) = (c / q, q / a);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
+/// The perpendicular discriminant Δ = a·(r² − |l|²) and the q-form entirely
+/// in f32 — the kernel's form before it moved to f64. The ray and the sphere
+/// are first scaled by powers of two (exact) that bring |d| and r near 1, so
+/// that no product of four lengths under- or overflows; for the roots τ of
+/// the scaled quadratic, t = τ·sd/sr. Its l carries ≈ u·|f| of rounding (the
+/// f32 offset f = o − c, then f − (h/a)·d), so it may miss a ray that passes
+/// within ~2u·|f| inside tangency: at |f|/r = 10⁴, 2 of 12,696 hits in
+/// `lancer accuracy`.
+#[inline]
+pub fn perpendicular_qform_f32_roots(sphere: &Sphere, ray: &Ray) -> Option<(f32, f32)> {
+    use crate::numeric::Real;
+    if !ray.is_valid() {
+        return None;
+    }
+    let sd = ray.dir.abs().max_element().pow2_recip();
+    let sr = sphere.radius.pow2_recip();
+    let unscale = |tau: f32| (tau as f64 * sd as f64 / sr as f64) as f32;
+    let f = (ray.origin - sphere.center) * sr;
+    let d = ray.dir * sd;
+    let a = d.length_squared();
+    let h = f.dot(d);
+    let l = f - d * (h / a);
+    let r = sphere.radius * sr;
+    let r2 = r * r;
+    let discrim = a * (r2 - l.length_squared());
+    if !(discrim >= 0.0) || !discrim.is_finite() || !a.is_finite() {
+        return None;
+    }
+    let c = f.length_squared() - r2;
+    let q = -(h + sqrt(discrim).copysign(h));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (unscale(c / q), unscale(q / a));
     Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
 }
 

@@ -258,7 +258,7 @@ pub fn figures(rows: &[Row]) -> String {
             let s = r.run.tally.summary();
             let _ = write!(
                 out,
-                " {} {} of {} ({}, {} beyond the kernel's {margin} margin);",
+                " {} {} of {} ({}, {} beyond the {margin} margin);",
                 r.run.variant,
                 s.false_misses,
                 s.ref_hits,
@@ -350,8 +350,8 @@ pub fn markdown(rows: &[Row], meta: &Meta) -> String {
         "# lancer accuracy\n\n`{}`\n\n{}\n\n\
          Columns: *unscored* = within the reference's own error bound of the hit/miss boundary (not counted); \
          *FM rate* = false misses / certain reference hits; *FH rate* = false hits / certain reference misses; \
-         *FM/FH > margin* = those of them farther from the boundary than the kernel's stated margin \
-         (sphere 2u·|o − c|; triangle 2× the barycentric error scale of tests/triangle.rs, every leak of a patch; \
+         *FM/FH > margin* = those of them farther from the boundary than the routine's stated margin \
+         (sphere 2u·|o − c|, the f32 perpendicular form's — the kernel, in f64, resolves tangency to ~6u₆₄·|o − c|; triangle 2× the barycentric error scale of tests/triangle.rs, every leak of a patch; \
          quadratic and discriminant 0, their sign being exact) — the kernel promises none; \
          *t* errors in f32 ulps of the reference t; *pt* = |p − p_ref| for the exact points at the two t, \
          in units of u·S (u = 2⁻²⁴, S = |origin − shape| + size); *ns/call* = median over 256-call chunks of the timed passes, one thread. \

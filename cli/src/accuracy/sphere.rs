@@ -18,7 +18,8 @@ use lancer::glam::DVec3;
 use lancer::reference::{self, Reference};
 use lancer::variants::SphereVariant;
 use lancer::variants::sphere::{
-    coefficient_qform_roots, f64_offset_roots, first_in_interval, perpendicular_textbook_roots, textbook_roots,
+    coefficient_qform_roots, f64_offset_roots, first_in_interval, perpendicular_qform_f32_roots,
+    perpendicular_textbook_roots, textbook_roots,
 };
 use lancer::{Ray, Sphere};
 
@@ -32,13 +33,15 @@ pub struct SphereCase {
     pub reference: Reference,
     /// |d| / (u·S) with S = |o − c| + r: converts a t error into the point error.
     pub point_per_t: f64,
-    /// The line passes farther than the kernel's stated margin 2u·|o − c| from
-    /// tangency (`Sphere`'s error bound: no false miss beyond it).
+    /// The line passes farther than 2u·|o − c| from tangency: the margin of
+    /// the perpendicular form in f32 (no false miss beyond it; the kernel,
+    /// in f64, has none even inside it).
     pub clear: bool,
 }
 
-/// The kernel's stated no-false-miss margin, in units of u·|o − c| (`Sphere`'s
-/// documentation; `tests/sphere.rs`).
+/// The no-false-miss margin of the perpendicular form in f32, in units of
+/// u·|o − c| (`variants::sphere::perpendicular_qform_f32_roots`; the kernel's
+/// f64 form is within ~6u₆₄·|o − c|, `tests/sphere.rs`).
 pub const KERNEL_MARGIN: f64 = 2.0;
 
 /// The distributions the sphere rows use.
@@ -164,6 +167,9 @@ impl Routine for SphereRoutine {
                     SphereVariant::F64Offset => {
                         median_ns(&inputs, batches, |(s, r)| first_in_interval(f64_offset_roots(s, r), r))
                     }
+                    SphereVariant::PerpendicularQformF32 => {
+                        median_ns(&inputs, batches, |(s, r)| first_in_interval(perpendicular_qform_f32_roots(s, r), r))
+                    }
                     SphereVariant::Kernel => median_ns(&inputs, batches, |(s, r)| first_in_interval(s.roots(r), r)),
                 };
                 VariantRun { variant: v.name(), kernel: v == SphereVariant::Kernel, tally, ns }
@@ -222,7 +228,9 @@ mod tests {
         let kernel = score(&cs, |s, r| SphereVariant::Kernel.first_hit(s, r)).summary();
         assert!(textbook.false_miss_rate() > 0.05, "{textbook:?}");
         assert_eq!((kernel.clear_false_misses, kernel.clear_false_hits), (0, 0), "{kernel:?}");
-        assert!(kernel.false_misses <= 2, "{kernel:?}"); // within 2u|f| of tangency: ~0.15% of rays
+        // In f64 the kernel resolves tangency as finely as the reference: no
+        // false miss at all (its f32 form misses the few within ~2u|f|).
+        assert_eq!((kernel.false_misses, kernel.false_hits), (0, 0), "{kernel:?}");
         assert!(kernel.ref_hits > 2500);
     }
 }
