@@ -51,11 +51,14 @@ const T_ULPS_P99: f64 = 32.0;
 /// Gradient vs analytic normal: the kernel's normal is the gradient at its own
 /// point (within MARGIN·E of the surface), the reference the analytic normal
 /// at the exact point of the line at t̂, up to δ = MARGIN·E + u·|t̂|·|d| away;
-/// normals turn by at most δ/r over a distance δ (r the smaller principal
-/// radius for R ≥ 2r, and R − r ≥ r otherwise), doubled for the other point's
+/// normals turn by at most δ/ρ_min over a distance δ, ρ_min the smallest
+/// principal radius of curvature anywhere on the torus: min(r, R − r) (the
+/// tube's r, and along the ring ρ/|cos ψ| ≥ R − r, which is below r for a fat
+/// torus, R < 2r, at its inner equator — a proptest found a hit there
+/// exceeding a tolerance built on r alone), doubled for the other point's
 /// offset, plus the normalisation's rounding.
-fn normal_tol(r_minor: f64, delta: f64) -> f64 {
-    16.0 * U + 2.0 * delta / r_minor
+fn normal_tol(big: f64, small: f64, delta: f64) -> f64 {
+    16.0 * U + 2.0 * delta / small.min(big - small)
 }
 
 // ---------------------------------------------------------------------------
@@ -279,7 +282,7 @@ fn tally(s: &Sample, solver: QuarticSolver, tl: &mut Tally, check_normals: bool)
         assert!((n.length() - 1.0).abs() <= 4.0 * U, "|n| = {}", n.length());
         let delta = MARGIN * e + t_rounding;
         let a = analytic_normal(s.big, p);
-        tl.normal = tl.normal.max((n - a).length() / normal_tol(s.small, delta));
+        tl.normal = tl.normal.max((n - a).length() / normal_tol(s.big, s.small, delta));
     }
 }
 

@@ -67,18 +67,18 @@ fn sphere_at_1e4_writes_every_output_and_shows_the_textbook_misses() {
         assert_eq!(get(r, "cases"), 4000.0);
         assert!(get(r, "ns_per_call") > 0.0);
     }
-    // The textbook form misses a large share at 1e4; the kernel none beyond its margin.
+    // The textbook form misses a large share at 1e4; the kernel (f64 forms) none at all.
     assert!(get(&rows[0], "false_miss_rate") > 0.1, "{:?}", rows[0]);
-    assert_eq!(rows[4]["kernel"], "true");
-    assert_eq!(get(&rows[4], "clear_false_misses"), 0.0);
-    assert!(get(&rows[4], "t_p99_ulp") < 8.0, "{:?}", rows[4]);
+    assert_eq!(rows[5]["kernel"], "true");
+    assert_eq!(get(&rows[5], "false_misses"), 0.0, "{:?}", rows[5]);
+    assert!(get(&rows[5], "t_p99_ulp") < 1.0, "{:?}", rows[5]);
 
     let md = std::fs::read_to_string(&md).unwrap();
     assert!(md.starts_with("# lancer accuracy") && md.contains("## The issue's figures") && md.contains("**kernel**"));
     let svg = std::fs::read_to_string(&svg).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    // Two panels (error, wrong decisions) of five variants each.
-    assert_eq!(svg.matches(r#"class="variant""#).count(), 10);
+    // Two panels (error, wrong decisions) of six variants each.
+    assert_eq!(svg.matches(r#"class="variant""#).count(), 12);
     assert_eq!(svg.matches(r#"class="pareto""#).count(), 2);
 }
 
