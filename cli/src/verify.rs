@@ -58,6 +58,10 @@ pub struct VerifyArgs {
     /// Keep the suite files (mesh, rays, reference, engine output) in this directory.
     #[arg(long)]
     keep: Option<PathBuf>,
+    /// On an engine error, record it in the scorecard and go on with the next
+    /// suite (the exit status is still 2).
+    #[arg(long)]
+    keep_going: bool,
     /// A name for the engine in the scorecard (default: the command).
     #[arg(long)]
     name: Option<String>,
@@ -124,15 +128,36 @@ pub fn run(args: &VerifyArgs) -> Result<bool, CliError> {
     if temporary {
         let _ = std::fs::remove_dir_all(&dir);
     }
-    let scores = result?;
-    let table = markdown(&scores, &engine_name, query, args);
+    let outcomes = result?;
+    let table = markdown(&outcomes, &engine_name, query, args);
     if !args.json {
         print!("{table}");
     }
     if let Some(path) = &args.report {
         std::fs::write(path, &table).map_err(|e| CliError::file(path, e))?;
     }
-    Ok(scores.iter().any(|s| s.defects() > 0))
+    let failed: Vec<&str> = outcomes
+        .iter()
+        .filter_map(|o| match o {
+            Outcome::Failed { suite, .. } => Some(*suite),
+            Outcome::Scored(_) => None,
+        })
+        .collect();
+    if !failed.is_empty() {
+        return Err(CliError::Engine(format!(
+            "engine `{engine_name}` failed on {} of {} suites ({}): see the scorecard",
+            failed.len(),
+            outcomes.len(),
+            failed.join(", ")
+        )));
+    }
+    Ok(outcomes.iter().any(|o| matches!(o, Outcome::Scored(s) if s.defects() > 0)))
+}
+
+/// One suite's result: its score, or the engine's failure on it (`--keep-going`).
+enum Outcome {
+    Scored(SuiteScore),
+    Failed { suite: &'static str, error: String },
 }
 
 fn run_suites(
@@ -142,67 +167,97 @@ fn run_suites(
     offset: SpawnOffset,
     engine_name: &str,
     dir: &Path,
-) -> Result<Vec<SuiteScore>, CliError> {
-    let mut scores = Vec::new();
+) -> Result<Vec<Outcome>, CliError> {
+    let mut outcomes = Vec::new();
     for &name in names {
         let start = Instant::now();
         let suite = generate(name, args.rays as usize, args.seed, offset).expect("a listed suite");
         let (mesh_path, rays_path) = suite.write(dir).map_err(|e| CliError::file(dir, e))?;
         let out = dir.join(format!("{name}.out"));
-        let score = match query {
+        let scored = match query {
             Query::Closest => {
                 let lancer = lancer_closest(&suite, &mesh_path)?;
                 let hits = if args.engine == "self" {
-                    lancer.clone()
+                    Ok(lancer.clone())
                 } else {
-                    run_engine(&args.engine, name, &mesh_path, &rays_path, &out)?;
-                    let bytes = std::fs::read(&out).map_err(|e| engine_error(engine_name, &out, e))?;
-                    let hits = decode_hits(&bytes).ok_or_else(|| {
-                        engine_error(
-                            engine_name,
-                            &out,
-                            format!("{} bytes: not a whole number of 16-byte hit records", bytes.len()),
-                        )
-                    })?;
-                    check_len(engine_name, &out, hits.len(), suite.rays.len())?;
-                    hits
+                    engine_hits(args, engine_name, name, &mesh_path, &rays_path, &out, suite.rays.len())
                 };
-                score_closest(&suite, &hits, &lancer)
+                hits.map(|hits| score_closest(&suite, &hits, &lancer))
             }
             Query::Occluded => {
                 let lancer = lancer_occluded(&suite, &mesh_path)?;
                 let occ = if args.engine == "self" {
-                    lancer.clone()
+                    Ok(lancer.clone())
                 } else {
-                    run_engine(&args.engine, name, &mesh_path, &rays_path, &out)?;
-                    let bytes = std::fs::read(&out).map_err(|e| engine_error(engine_name, &out, e))?;
-                    check_len(engine_name, &out, bytes.len(), suite.rays.len())?;
-                    if let Some(b) = bytes.iter().find(|&&b| b > 1) {
-                        return Err(engine_error(engine_name, &out, format!("occlusion byte {b}: expected 0 or 1")));
-                    }
-                    decode_occlusion(&bytes)
+                    engine_occlusion(args, engine_name, name, &mesh_path, &rays_path, &out, suite.rays.len())
                 };
-                score_occluded(&suite, &occ, &lancer)
+                occ.map(|occ| score_occluded(&suite, &occ, &lancer))
             }
+        };
+        let outcome = match scored {
+            Ok(score) => Outcome::Scored(score),
+            Err(CliError::Engine(error)) if args.keep_going => Outcome::Failed { suite: name, error },
+            Err(e) => return Err(e),
         };
         if args.json {
             // One line per suite as soon as it is scored: an engine error in a
             // later suite keeps the lines of the earlier ones.
             let mut stdout = std::io::stdout().lock();
-            let _ = writeln!(stdout, "{}", json_line(&score, engine_name, query));
+            let _ = writeln!(stdout, "{}", json_line(&outcome, engine_name, query));
             let _ = stdout.flush();
         } else {
-            eprintln!(
-                "{name}: {} rays, {} scored, {} defects ({:.1} s)",
-                score.rays,
-                score.scored,
-                score.defects(),
-                start.elapsed().as_secs_f64()
-            );
+            match &outcome {
+                Outcome::Scored(score) => eprintln!(
+                    "{name}: {} rays, {} scored, {} defects ({:.1} s)",
+                    score.rays,
+                    score.scored,
+                    score.defects(),
+                    start.elapsed().as_secs_f64()
+                ),
+                Outcome::Failed { error, .. } => eprintln!("{name}: engine error: {error}"),
+            }
         }
-        scores.push(score);
+        outcomes.push(outcome);
     }
-    Ok(scores)
+    Ok(outcomes)
+}
+
+/// Runs the engine on one suite and reads its hit file.
+fn engine_hits(
+    args: &VerifyArgs,
+    engine_name: &str,
+    suite: &str,
+    mesh: &Path,
+    rays: &Path,
+    out: &Path,
+    n: usize,
+) -> Result<Vec<HitRecord>, CliError> {
+    run_engine(&args.engine, suite, mesh, rays, out)?;
+    let bytes = std::fs::read(out).map_err(|e| engine_error(engine_name, out, e))?;
+    let hits = decode_hits(&bytes).ok_or_else(|| {
+        engine_error(engine_name, out, format!("{} bytes: not a whole number of 16-byte hit records", bytes.len()))
+    })?;
+    check_len(engine_name, out, hits.len(), n)?;
+    Ok(hits)
+}
+
+/// Runs the engine on one suite and reads its occlusion file.
+fn engine_occlusion(
+    args: &VerifyArgs,
+    engine_name: &str,
+    suite: &str,
+    mesh: &Path,
+    rays: &Path,
+    out: &Path,
+    n: usize,
+) -> Result<Vec<bool>, CliError> {
+    run_engine(&args.engine, suite, mesh, rays, out)?;
+    let bytes = std::fs::read(out).map_err(|e| engine_error(engine_name, out, e))?;
+    check_len(engine_name, out, bytes.len(), n)?;
+    if let Some(b) = bytes.iter().find(|&&b| b > 1) {
+        return Err(engine_error(engine_name, out, format!("occlusion byte {b}: expected 0 or 1")));
+    }
+    Ok(decode_occlusion(&bytes))
 }
 
 fn engine_error(engine: &str, out: &Path, e: impl std::fmt::Display) -> CliError {
@@ -277,7 +332,7 @@ fn opt_f(x: Option<f64>) -> String {
     x.map_or_else(|| "–".into(), |v| format!("{v:.2}"))
 }
 
-fn markdown(scores: &[SuiteScore], engine: &str, query: Query, args: &VerifyArgs) -> String {
+fn markdown(outcomes: &[Outcome], engine: &str, query: Query, args: &VerifyArgs) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -291,7 +346,14 @@ fn markdown(scores: &[SuiteScore], engine: &str, query: Query, args: &VerifyArgs
         "| suite | rays | scored | leaks | false misses | false hits | wrong hits | self-hits | t p99 (ulps) | t max (ulps) | ≠ lancer |"
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
-    for c in scores {
+    for o in outcomes {
+        let c = match o {
+            Outcome::Scored(c) => c,
+            Outcome::Failed { suite, .. } => {
+                let _ = writeln!(s, "| {suite} | engine error | | | | | | | | | |");
+                continue;
+            }
+        };
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -308,21 +370,35 @@ fn markdown(scores: &[SuiteScore], engine: &str, query: Query, args: &VerifyArgs
             c.lancer_disagreements
         );
     }
-    let total: u64 = scores.iter().map(SuiteScore::defects).sum();
+    let total: u64 =
+        outcomes.iter().filter_map(|o| if let Outcome::Scored(c) = o { Some(c.defects()) } else { None }).sum();
     let _ = writeln!(s, "\ndefects: {total}");
-    for c in scores {
-        if let Some(d) = &c.first_defect {
-            let _ = writeln!(s, "- {}: first defect: {d}", c.suite);
+    for o in outcomes {
+        match o {
+            Outcome::Scored(SuiteScore { suite, first_defect: Some(d), .. }) => {
+                let _ = writeln!(s, "- {suite}: first defect: {d}");
+            }
+            Outcome::Failed { suite, error } => {
+                let _ = writeln!(s, "- {suite}: engine error: {error}");
+            }
+            Outcome::Scored(_) => {}
         }
     }
     s
 }
 
-fn json_line(s: &SuiteScore, engine: &str, query: Query) -> serde_json::Value {
+fn json_line(o: &Outcome, engine: &str, query: Query) -> serde_json::Value {
+    let query = if query == Query::Closest { "closest" } else { "occluded" };
+    let s = match o {
+        Outcome::Scored(s) => s,
+        Outcome::Failed { suite, error } => {
+            return serde_json::json!({ "suite": suite, "engine": engine, "query": query, "error": error });
+        }
+    };
     serde_json::json!({
         "suite": s.suite,
         "engine": engine,
-        "query": if query == Query::Closest { "closest" } else { "occluded" },
+        "query": query,
         "rays": s.rays,
         "scored": s.scored,
         "leaks": s.leaks,

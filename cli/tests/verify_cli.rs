@@ -225,3 +225,33 @@ fn engine_and_usage_errors_exit_2_in_one_line() {
         assert!(out.stdout.is_empty(), "{args:?}: nothing on stdout on an error");
     }
 }
+
+#[test]
+fn keep_going_scores_the_other_suites_and_still_exits_2() {
+    // An engine that crashes on one suite only (as Embree's assertions did on rays
+    // beyond its range): the JSON lines of the suites before it are kept without
+    // --keep-going; with it the failure is a row and the rest is scored.
+    let engine = format!("case {{mesh}} in *thin*) kill -SEGV $$;; esac; {}", trace_engine(""));
+    let args = |keep: bool| {
+        let mut a = vec!["verify", "--engine", &engine, "--rays", "64", "--suite", "edges,thin,coplanar", "--json"];
+        if keep {
+            a.push("--keep-going");
+        }
+        lancer(&a)
+    };
+    let out = args(false);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let ls = lines(&out);
+    assert_eq!(ls.len(), 1, "{ls:?}");
+    assert_eq!((ls[0]["suite"].as_str(), ls[0]["defects"].as_u64()), (Some("edges"), Some(0)));
+    assert!(stderr(&out).contains("failed on suite `thin`") && stderr(&out).contains("SIGSEGV"), "{}", stderr(&out));
+    let out = args(true);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let ls = lines(&out);
+    assert_eq!(ls.len(), 3, "{ls:?}");
+    assert!(ls[1]["error"].as_str().unwrap().contains("SIGSEGV"), "{ls:?}");
+    assert_eq!(ls[2]["defects"], 0, "{ls:?}");
+    let err = stderr(&out);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("failed on 1 of 3 suites (thin)"), "{err}");
+}

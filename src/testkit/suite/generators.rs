@@ -154,12 +154,23 @@ fn aimed(
         let groups: &[Aim] = if both { &[Aim::Edge, Aim::Vertex] } else { core::slice::from_ref(&aim) };
         for (g, &a) in groups.iter().enumerate() {
             let count = n / (2 * groups.len());
-            for r in closed.aimed_rays(a, inside, count, seed.wrapping_mul(31).wrapping_add((4 * k + g) as u64)) {
+            // Twice as many drawn: the huge suite keeps the rays within range.
+            let drawn = closed.aimed_rays(a, inside, 2 * count, seed.wrapping_mul(31).wrapping_add((4 * k + g) as u64));
+            for r in drawn.into_iter().filter(|r| in_range(&r.ray)).take(count) {
                 cases.push(Case { ray: r.ray, patch: Some(r.patch), origin_prim: None });
             }
         }
     }
     finish(name, description, mesh, cases, true)
+}
+
+/// Whether every component of the ray's origin and direction is below 10¹⁸ in
+/// magnitude: engines may bound them (Embree 3 asserts |org|, |dir| ≤ 1.844·10¹⁸,
+/// `FLT_LARGE`, in `RayK::valid`), and the huge suite measures precision at 10¹⁵,
+/// not that range (its farthest origins, 10³ radii out with directions scaled ×10,
+/// would pass it).
+fn in_range(ray: &Ray) -> bool {
+    ray.origin.abs().max_element() < 1e18 && ray.dir.abs().max_element() < 1e18
 }
 
 /// Rays grazing the silhouette of a closed icosphere (for the ray's direction):

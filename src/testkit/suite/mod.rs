@@ -11,7 +11,7 @@
 //! | `thin` | 300 needles 1..10 long, 10⁻⁶..10⁻³ of that wide | at points inside them | false hits/misses, t |
 //! | `coplanar` | 400 overlapping triangles in one plane (some identical) | from both sides | false hits/misses, t |
 //! | `self-hit` | closed icospheres near the origin and at ≈1.5·10⁵ | starting on a face (origin moved off by the conservative bound), leaving outward or inward | self-hits, leaks |
-//! | `huge`, `tiny` | closed icospheres of radius 10¹⁵ / 10⁻¹⁵ | at shared edges and vertices | leaks, t |
+//! | `huge`, `tiny` | closed icospheres of radius 10¹⁵ / 10⁻¹⁵ | at shared edges and vertices (ray components < 10¹⁸) | leaks, t |
 //!
 //! Every ray's reference comes from [`MeshReference::closest`] in f64 with error
 //! bounds (rays aimed at a shared edge or vertex decide the union of the target's
