@@ -1,6 +1,6 @@
 //! Adversarial ray suites with reference answers, for any engine that reads an OBJ
 //! mesh and a ray file and writes a hit (or occlusion) file (design.md's formats).
-//! `lancer verify` generates them, runs the engine and scores it ([`score`]).
+//! `lancer verify` generates them, runs the engine and scores it ([`score_closest`], [`score_occluded`]).
 //!
 //! | suite | geometry | rays | scores |
 //! |---|---|---|---|
@@ -13,7 +13,7 @@
 //! | `self-hit` | closed icospheres near the origin and at ≈1.5·10⁵ | starting on a face (origin moved off by the conservative bound), leaving outward or inward | self-hits, leaks |
 //! | `huge`, `tiny` | closed icospheres of radius 10¹⁵ / 10⁻¹⁵ | at shared edges and vertices (ray components < 10¹⁸) | leaks, t |
 //!
-//! Every ray's reference comes from [`MeshReference::closest`] in f64 with error
+//! Every ray's reference comes from [`MeshReference::closest`](crate::testkit::MeshReference::closest) in f64 with error
 //! bounds (rays aimed at a shared edge or vertex decide the union of the target's
 //! star, which is what makes a leak certain). Rays the reference cannot decide are
 //! marked too close to call and not scored; so are rays whose line passes within
