@@ -57,6 +57,9 @@ pub struct MeshReference {
     /// exactly one other triangle (by vertex index), that triangle's vertex off the
     /// edge; `None` for a boundary edge (or one of three or more faces).
     across: Vec<[Option<Vec3>; 3]>,
+    /// `fans[i][k]`: the triangles around vertex k of triangle i (by vertex index;
+    /// empty for a soup, whose every edge is a boundary edge anyway).
+    fans: Vec<[Vec<u32>; 3]>,
 }
 
 /// f32 unit roundoff 2⁻²⁴.
@@ -72,10 +75,11 @@ impl MeshReference {
     /// boundary edge).
     pub fn new(tris: Vec<[Vec3; 3]>) -> MeshReference {
         let across = std::vec![[None; 3]; tris.len()];
-        Self::with_adjacency(tris, across)
+        let fans = std::vec![[Vec::new(), Vec::new(), Vec::new()]; tris.len()];
+        Self::with_adjacency(tris, across, fans)
     }
 
-    fn with_adjacency(tris: Vec<[Vec3; 3]>, across: Vec<[Option<Vec3>; 3]>) -> MeshReference {
+    fn with_adjacency(tris: Vec<[Vec3; 3]>, across: Vec<[Option<Vec3>; 3]>, fans: Vec<[Vec<u32>; 3]>) -> MeshReference {
         let spheres = tris
             .iter()
             .map(|t| {
@@ -85,7 +89,7 @@ impl MeshReference {
                 (c, r)
             })
             .collect();
-        MeshReference { tris, spheres, across }
+        MeshReference { tris, spheres, across, fans }
     }
 
     /// The reference for a mesh's triangles; an edge shared by exactly two
@@ -115,7 +119,14 @@ impl MeshReference {
                 })
             })
             .collect();
-        Self::with_adjacency((0..mesh.triangle_count()).map(|i| mesh.triangle(i)).collect(), across)
+        let mut around: std::collections::HashMap<u32, Vec<u32>> = std::collections::HashMap::new();
+        for (i, t) in mesh.indices().iter().enumerate() {
+            for &v in t {
+                around.entry(v).or_default().push(i as u32);
+            }
+        }
+        let fans = mesh.indices().iter().map(|t| t.map(|v| around[&v].clone())).collect();
+        Self::with_adjacency((0..mesh.triangle_count()).map(|i| mesh.triangle(i)).collect(), across, fans)
     }
 
     /// Whether the line passes within the f32 blur of an *open* edge of triangle
@@ -126,8 +137,10 @@ impl MeshReference {
     /// neighbour's third vertex lies within the band of it (a face seen edge-on).
     /// There no f32 routine can be held to hit or miss: even a watertight one
     /// decides by the f32 sign of that edge function, which its rounding can flip.
-    /// A shared edge that is not folded has no such band: a line near it crosses
-    /// one of its two faces, and watertightness is exactly what is scored.
+    /// The same holds within the band of both edges at a vertex whose fan is folded
+    /// (a silhouette vertex: the fan's projection does not surround it). A shared
+    /// edge that is not folded has no such band: a line near it crosses one of its
+    /// two faces, and watertightness is exactly what is scored.
     fn blurred(&self, i: usize, r: &reference::TriangleReference, o: DVec3, d: DVec3) -> bool {
         let v = self.tris[i].map(|v| v.as_dvec3());
         let a = v.map(|v| v - o);
@@ -136,8 +149,25 @@ impl MeshReference {
         if !(0..3).all(|k| s * r.w[k] > -band[k]) {
             return false;
         }
+        let near: [bool; 3] = core::array::from_fn(|k| (s * r.w[k]).abs() <= band[k]);
+        // Within the band of both edges at vertex k: near that vertex. A watertight
+        // f32 test then decides among its fan, which covers the line's
+        // neighbourhood only if the fan is not folded as seen along the ray (every
+        // face seen from one side); at a silhouette vertex it may miss them all.
+        let folded_vertex = |k: usize| {
+            let fan = &self.fans[i][k];
+            let side = |f: u32| {
+                let [a, b, c] = self.tris[f as usize].map(Vec3::as_dvec3);
+                d.dot((b - a).cross(c - a))
+            };
+            let mine = side(i as u32);
+            fan.iter().any(|&f| side(f) * mine <= 0.0)
+        };
+        if (0..3).any(|k| near[(k + 1) % 3] && near[(k + 2) % 3] && folded_vertex(k)) {
+            return true;
+        }
         (0..3).any(|k| {
-            if (s * r.w[k]).abs() > band[k] {
+            if !near[k] {
                 return false;
             }
             let Some(x) = self.across[i][k] else { return true };
