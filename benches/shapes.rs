@@ -1,11 +1,17 @@
 //! Micro-benchmarks of single intersection routines: ns per call on a fixed batch
-//! of rays that hit about half the time (so both paths are measured).
+//! of rays that hit about half the time (so both paths are measured) — every
+//! shape of the kernel, the implicit ones (each quadric, the general quadric,
+//! the torus) at about the unit box's size. The variants of each routine
+//! (textbook vs stable, Ferrari vs bracketed, …) are in `benches/accuracy.rs`.
 //!
 //!     cargo bench --bench shapes
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lancer::glam::Vec3;
-use lancer::{ConvexPolygon, Disk, Plane, Polygon, Ray, Shape, Sphere, Transform, Triangle, WatertightRay};
+use lancer::{
+    Cone, ConvexPolygon, Cylinder, Disk, Ellipsoid, Hyperboloid, Paraboloid, Plane, Polygon, Quadric, Ray, Shape,
+    Sheets, Sphere, Torus, Transform, Triangle, WatertightRay,
+};
 use std::hint::black_box;
 
 /// Rays from a ring of origins at distance 4 towards jittered points in the unit box:
@@ -65,6 +71,19 @@ fn shapes(c: &mut Criterion) {
     let t =
         Transform::scale(Vec3::new(1.0, 0.5, 2.0)).unwrap().then(&Transform::rotate(Vec3::Y, 30.0).unwrap()).unwrap();
     bench_shape(c, "instance_sphere", &lancer::Instance::new(sphere, t), &rays);
+
+    // The implicit shapes, each about the size of the unit box.
+    bench_shape(c, "ellipsoid", &Ellipsoid::new(Vec3::new(1.0, 0.6, 1.4)).unwrap(), &rays);
+    bench_shape(c, "cylinder_capped", &Cylinder::new(0.8, -1.0, 1.0, true).unwrap(), &rays);
+    bench_shape(c, "cylinder_infinite", &Cylinder::infinite(0.8).unwrap(), &rays);
+    bench_shape(c, "cone_capped", &Cone::new(30.0, 0.0, 1.5, true).unwrap(), &rays);
+    bench_shape(c, "paraboloid_capped", &Paraboloid::new(1.0, 1.5, true).unwrap(), &rays);
+    bench_shape(c, "hyperboloid_one", &Hyperboloid::new(Sheets::One, 0.6, 0.8, -1.0, 1.0, false).unwrap(), &rays);
+    bench_shape(c, "hyperboloid_two", &Hyperboloid::new(Sheets::Two, 0.5, 0.4, -1.2, 1.2, true).unwrap(), &rays);
+    // x² + y²/0.36 + z²/1.96 = 1 as ten coefficients (the ellipsoid above).
+    let k = [1.0, 1.0 / 0.36, 1.0 / 1.96, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0];
+    bench_shape(c, "quadric_general", &Quadric::new(k, None).unwrap(), &rays);
+    bench_shape(c, "torus", &Torus::new(1.0, 0.35).unwrap(), &rays);
 
     // The watertight test alone, with the per-ray set-up hoisted as a mesh does.
     let prepared: Vec<WatertightRay> = rays.iter().filter_map(WatertightRay::new).collect();
