@@ -159,7 +159,15 @@ impl Aabb {
 /// handled apart: the ray stays in the slab for all t if its origin lies in the
 /// closed slab, and never enters it otherwise. (The huge reciprocal alone would
 /// give an origin *on* a face the interval (−∞, 0] or [0, +∞), by the sign of the
-/// zero: a ray lying in a box's face plane would miss the box.)
+/// zero: a ray lying in a box's face plane would miss the box.) A component
+/// that is non-zero but below 10⁻³⁰ gets the reciprocal ±10³⁰, smaller than its
+/// true one by some factor k ≥ 1: that slab's true interval is k times the one
+/// computed, so only an end of the computed interval that lies on the far side of
+/// 0 from the other is kept (t_near > 0 stays a lower bound, t_far < 0 an upper
+/// one) and the other end becomes ∓∞. (With the clamped reciprocal alone a ray
+/// of direction 10⁻³² in y and 10⁻³⁰ in x left the slab at t = 10³⁰·Δy instead of
+/// 6·10³¹·Δy and missed the boxes of hits at t = 10³⁰; found by the `accel` fuzz
+/// target.)
 #[derive(Clone, Copy, Debug)]
 pub struct SlabRay {
     /// Ray origin.
@@ -168,12 +176,20 @@ pub struct SlabRay {
     pub inv_dir: Vec3,
     /// The axes where the direction is exactly ±0.
     parallel: glam::BVec3,
-    /// Whether any is (the per-box test then takes the slow path).
+    /// The axes where it is non-zero but its reciprocal is clamped.
+    tiny: glam::BVec3,
+    /// Whether any axis is parallel or tiny (the per-box test then takes the
+    /// slow path).
     any_parallel: bool,
 }
 
 /// |d| below this is treated as ±this in the reciprocal: 1/1e-30 = 1e30 stays finite.
-const MIN_DIR: f32 = 1e-30;
+pub(crate) const MIN_DIR: f32 = 1e-30;
+
+/// Ize 2013's far-distance factor 1 + 2γ(3), and its mirror 1 − 2γ(4) for
+/// negative far distances (see [`SlabRay::intersect`]).
+pub(crate) const FAR_PAD: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+pub(crate) const FAR_PAD_NEG: f32 = 1.0 - 2.0 * (4.0 * f32::EPSILON * 0.5) / (1.0 - 4.0 * f32::EPSILON * 0.5);
 
 impl SlabRay {
     /// Prepares `ray` for slab tests.
@@ -183,7 +199,8 @@ impl SlabRay {
         let safe = |x: f32| if x.abs() < MIN_DIR { MIN_DIR.copysign(x) } else { x };
         let inv_dir = Vec3::new(1.0 / safe(d.x), 1.0 / safe(d.y), 1.0 / safe(d.z));
         let parallel = d.cmpeq(Vec3::ZERO);
-        SlabRay { origin: ray.origin, inv_dir, parallel, any_parallel: parallel.any() }
+        let tiny = d.abs().cmplt(Vec3::splat(MIN_DIR)) & !parallel;
+        SlabRay { origin: ray.origin, inv_dir, parallel, tiny, any_parallel: (parallel | tiny).any() }
     }
 
     /// The slab test against `[t_min, t_max]`: `(t_enter, t_exit)` of the overlap, or
@@ -198,13 +215,23 @@ impl SlabRay {
         let t0 = (b.min - self.origin) * self.inv_dir;
         let t1 = (b.max - self.origin) * self.inv_dir;
         let mut near = t0.min(t1);
-        // Ize 2013: 1 + 2γ(3) makes the far distances conservative.
-        let mut far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+        // Ize 2013: 1 + 2γ(3) makes the far distances conservative — for t ≥ 0.
+        // A negative far (rays with t_min < 0) must move toward +∞ instead:
+        // 1 − 2γ(4) (the extra γ for the product's own rounding). (Scaling a
+        // negative far by 1 + 2γ(3) shrank the slab: a ray along −x from
+        // x = −8.6·10¹³, whose box distances round to one value, missed a hit at
+        // t = −6·10⁻¹⁰; found by the `accel` fuzz target.)
+        let pad = Vec3::select(t0.max(t1).cmplt(Vec3::ZERO), Vec3::splat(FAR_PAD_NEG), Vec3::splat(FAR_PAD));
+        let mut far = t0.max(t1) * pad;
         if self.any_parallel {
             let inside = b.min.cmple(self.origin) & self.origin.cmple(b.max);
             if (self.parallel & !inside).any() {
                 return None;
             }
+            // Clamped reciprocals: keep only the ends that scaling by k ≥ 1
+            // cannot move inward (see the type's documentation).
+            near = Vec3::select(self.tiny & !near.cmpgt(Vec3::ZERO), Vec3::NEG_INFINITY, near);
+            far = Vec3::select(self.tiny & !far.cmplt(Vec3::ZERO), Vec3::INFINITY, far);
             near = Vec3::select(self.parallel, Vec3::NEG_INFINITY, near);
             far = Vec3::select(self.parallel, Vec3::INFINITY, far);
         }

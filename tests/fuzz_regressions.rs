@@ -2,10 +2,11 @@
 //! minimised finding, stated as the contract it broke. The raw inputs are also in
 //! `fuzz/corpus/<target>/`, replayed by `fuzz-checks/tests/replay.rs`.
 
+use lancer::accel::{Accel, AccelKind, AnyAccel, BruteForce};
 use lancer::glam::Vec3;
 use lancer::numeric::polynomial_roots;
 use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
-use lancer::{Cylinder, Plane, Ray, Shape};
+use lancer::{Aabb, Cylinder, Hit, Plane, Ray, Shape, TriangleMesh};
 
 /// `shapes`: a needle cylinder (radius 2.5·10⁻¹⁰, height 19) and a ray passing
 /// 5.7·10⁻⁵ from its axis, 9 units from its middle: the origin used to be moved
@@ -64,4 +65,64 @@ fn derivative_overflow_keeps_the_roots() {
     assert!((r.as_slice()[0] as f64 + want).abs() <= 1e-6 * want, "{r:?}");
     assert_eq!(r.as_slice()[1], 0.0);
     assert!((r.as_slice()[2] as f64 - want).abs() <= 1e-6 * want, "{r:?}");
+}
+
+/// Brute force and every accelerator on `mesh` for `ray`: the same answer, a hit.
+fn every_accel_hits(mesh: &TriangleMesh, ray: &Ray) -> Hit {
+    let want = BruteForce::build(mesh, &()).intersect(mesh, ray).expect("brute force hits");
+    for kind in AccelKind::ALL {
+        let accel = AnyAccel::build(mesh, &kind);
+        let got = accel.intersect(mesh, ray);
+        assert_eq!(got.map(|h| h.t), Some(want.t), "{}: {ray:?}", kind.name());
+        assert!(accel.occluded(mesh, ray), "{}: occluded {ray:?}", kind.name());
+    }
+    want
+}
+
+/// A wall of 32 triangles in the plane x = `x`, spanning y, z in [−1, 3].
+fn wall(x: f32) -> TriangleMesh {
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            let (y, z) = (-1.0 + i as f32, -1.0 + j as f32);
+            let k = positions.len() as u32;
+            positions.extend([Vec3::new(x, y, z), Vec3::new(x, y + 1.0, z), Vec3::new(x, y, z + 1.0)]);
+            positions.push(Vec3::new(x, y + 1.0, z + 1.0));
+            indices.push([k, k + 1, k + 2]);
+            indices.push([k + 1, k + 3, k + 2]);
+        }
+    }
+    TriangleMesh::new(positions, indices).unwrap()
+}
+
+/// `accel`: direction components below 10⁻³⁰ got the slab reciprocal ±10³⁰,
+/// smaller than the true one, so the slab seemed to end far too early: a ray of
+/// direction (−10⁻³⁰, −10⁻³², 0) from (2, 0.5, 0.3) leaves y ∈ [0, 1] at
+/// t = 5·10³¹, but the clamped test said 5·10²⁹, and every box (hence the hit at
+/// t = 1.5·10³⁰) was culled.
+#[test]
+fn tiny_direction_components_keep_their_slabs() {
+    let ray = Ray::new(Vec3::new(2.0, 0.5, 0.3), Vec3::new(-1e-30, -1e-32, 0.0));
+    let (enter, exit) = Aabb::new(Vec3::ZERO, Vec3::ONE).intersect(&ray).expect("the unit box");
+    assert!(enter <= 1e30 && exit >= 2e30, "{enter} {exit}");
+    let hit = every_accel_hits(&wall(0.5), &ray);
+    assert!((hit.t - 1.5e30).abs() <= 1e24, "{hit:?}");
+}
+
+/// `accel`: Ize's far padding 1 + 2γ(3) moves a *negative* far distance away
+/// from +∞: a ray along −x from x = −8.6·10¹³ (t_min = −∞), whose distances to
+/// both faces of a unit-sized box round to one value, had far < near and missed
+/// the box of a hit at t ≈ −6.3·10⁻¹⁰.
+#[test]
+fn negative_far_distances_are_padded_outward() {
+    let ray = Ray::with_interval(
+        Vec3::new(-8.645019e13, 0.5, 0.3),
+        Vec3::new(-1.3675447e23, 0.0, 0.0),
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+    );
+    assert!(Aabb::new(Vec3::splat(-1.0), Vec3::ONE).intersect(&ray).is_some());
+    let hit = every_accel_hits(&wall(0.0), &ray);
+    assert!(hit.t < 0.0 && (hit.t as f64 + 8.645019e13 / 1.3675447e23).abs() <= 1e-15, "{hit:?}");
 }

@@ -33,7 +33,16 @@ pub fn check(data: &[u8]) {
         Err(e) => {
             let shown = e.to_string();
             assert!(!shown.contains('\n'), "a multi-line error: {shown:?}");
-            assert!(shown.starts_with(&path.display().to_string()), "the error does not name the file: {shown}");
+            // The scene file, or a mesh file it names (a missing or malformed
+            // OBJ is reported against that file and its line, e.g.
+            // `fixtures/o0tahedron.obj: No such file or directory`: the file at
+            // fault, not the scene).
+            let names_a_mesh = e.file.parent() == path.parent()
+                && e.file.file_name().and_then(|n| n.to_str()).is_some_and(|n| text.contains(n));
+            assert!(
+                shown.starts_with(&e.file.display().to_string()) && (e.file == path || names_a_mesh),
+                "the error does not name the file: {shown}"
+            );
             if e.file == path {
                 assert!(e.line.is_none_or(|l| l >= 1 && l <= lines), "line {:?} of {lines}: {shown}", e.line);
             }

@@ -29,6 +29,10 @@ struct Slab4 {
     /// reciprocal would make an origin on a face plane miss), only whether the
     /// origin lies in the closed slab (see [`SlabRay`]).
     parallel: [bool; 3],
+    /// Axes where it is non-zero but below 10⁻³⁰: `SlabRay`'s clamped
+    /// reciprocal, so only the slab ends on the far side of 0 are kept (see
+    /// [`SlabRay`]).
+    tiny: [bool; 3],
 }
 
 /// Ize 2013: the far distances padded by 1 + 2γ(3) make the test conservative.
@@ -47,6 +51,7 @@ impl Slab4 {
             near: [row(0, i.x), row(1, i.y), row(2, i.z)],
             t_min: Vec4::splat(ray.t_min),
             parallel: [ray.dir.x == 0.0, ray.dir.y == 0.0, ray.dir.z == 0.0],
+            tiny: [0, 1, 2].map(|k| ray.dir[k] != 0.0 && ray.dir[k].abs() < crate::aabb::MIN_DIR),
         }
     }
 
@@ -66,10 +71,17 @@ impl Slab4 {
             }
             let near = Vec4::from_array(b[self.near[axis]]);
             let far = Vec4::from_array(b[self.near[axis] ^ 1]);
-            tn = tn.max((near - self.org[axis]) * self.inv[axis]);
-            tf = tf.min((far - self.org[axis]) * self.inv[axis]);
+            let (mut a, mut b) = ((near - self.org[axis]) * self.inv[axis], (far - self.org[axis]) * self.inv[axis]);
+            if self.tiny[axis] {
+                a = Vec4::select(a.cmpgt(Vec4::ZERO), a, Vec4::NEG_INFINITY);
+                b = Vec4::select(b.cmplt(Vec4::ZERO), b, Vec4::INFINITY);
+            }
+            tn = tn.max(a);
+            tf = tf.min(b);
         }
-        let tf = (tf * FAR_PAD).min(Vec4::splat(t_max));
+        // Negative far distances (t_min < 0) are padded toward +∞ (see `SlabRay`).
+        let pad = Vec4::select(tf.cmplt(Vec4::ZERO), Vec4::splat(crate::aabb::FAR_PAD_NEG), Vec4::splat(FAR_PAD));
+        let tf = (tf * pad).min(Vec4::splat(t_max));
         (tn, tn.cmple(tf).bitmask() & inside)
     }
 }
