@@ -1,11 +1,11 @@
 //! Target `watertight`: closed meshes with arbitrary vertex positions, rays aimed
 //! at shared edges and at vertices.
 //!
-//! The oracle is lancer's f64 reference for a *patch* (`reference::triangle_patch`:
-//! the two triangles of an edge, or the fan of a vertex): when it says the line
-//! certainly crosses the patch — outside its error band of every boundary edge,
-//! whatever happens on the shared ones — a kernel that reports none of the patch's
-//! triangles has leaked. Rays span the whole line (t in (−∞, ∞)), so no interval
+//! The oracle is an f64 test on a *patch* (the two triangles of an edge, or the
+//! fan of a vertex): when the line certainly crosses the patch — beyond an f32
+//! rounding band of every boundary edge, with the patch's boundary winding
+//! around it, whatever happens on the shared edges ([`certainly_crosses`]) — a
+//! kernel that reports no triangle of the mesh has leaked. Rays span the whole line (t in (−∞, ∞)), so no interval
 //! end can excuse a miss. Checked for the single-triangle test and for the whole
 //! mesh through every accelerator.
 //!
@@ -16,9 +16,9 @@
 use crate::input::{magnitude, moderate, moderate_vec3};
 use arbitrary::{Result, Unstructured};
 use lancer::accel::{Accel, AccelKind, AnyAccel};
-use lancer::glam::Vec3;
+use lancer::glam::{DVec2, DVec3, Vec3};
 use lancer::procedural::icosphere;
-use lancer::reference::{Verdict, triangle, triangle_patch};
+use lancer::reference::triangle_patch;
 use lancer::{Ray, Shape, Triangle, TriangleMesh};
 use std::collections::HashMap;
 
@@ -37,10 +37,10 @@ pub fn check(data: &[u8]) {
         let Ok(Some((ray, patch))) = aimed_ray(&mut u, &mesh, &edges, size) else { return };
         let tris: Vec<[Vec3; 3]> = patch.iter().map(|&(t, _)| mesh.triangle(t)).collect();
         let interior: Vec<[bool; 3]> = patch.iter().map(|&(_, inner)| inner).collect();
-        let reference = triangle_patch(&tris, &interior, &ray);
-        if reference.verdict != Verdict::Hit || !crosses_beyond_f32_rounding(&tris, &interior, &ray) {
+        if !certainly_crosses(&tris, &interior, &ray) {
             continue;
         }
+        let reference = triangle_patch(&tris, &interior, &ray);
         // The line crosses the closed surface, so some triangle must report it:
         // not necessarily one of the patch, since f32 rounding moves the patch's
         // boundary edges by a few ulps and a neighbour across one may take it.
@@ -63,34 +63,58 @@ pub fn check(data: &[u8]) {
     }
 }
 
-/// The patch test of `reference::triangle_patch` again with an f32-sized band:
-/// the kernel sees the vertices as o + fl(v − o), sheared and rounded again, so
-/// a vertex moves by a few u·‖v − o‖; a mesh whose features are smaller than
-/// that (a vertex 10⁻¹⁹ from its neighbour, seen from 10⁻¹¹ away) is a
-/// different, possibly collapsed, mesh in f32, and a ray that crosses the exact
-/// patch may legitimately pass through the collapse. So a leak is claimed only
-/// when some triangle of the patch has every boundary edge function beyond
-/// 64u·‖d‖·‖vᵢ − o‖·‖vⱼ − o‖ on its inner side (and the certain signs agree).
-fn crosses_beyond_f32_rounding(tris: &[[Vec3; 3]], interior: &[[bool; 3]], ray: &Ray) -> bool {
+/// Whether the line certainly crosses the patch, allowing for f32 rounding: the
+/// kernel sees the vertices as o + fl(v − o), sheared and rounded again, so an
+/// edge function w = d·((vᵢ − o) × (vⱼ − o)) is only trusted beyond the band
+/// 64u·‖d‖·‖vᵢ − o‖·‖vⱼ − o‖ (a mesh whose features are smaller than that is a
+/// different, possibly collapsed, mesh in f32).
+///
+/// Either the line is beyond the band inside all three edges of one triangle, or
+/// it is beyond the band of every *boundary* edge of the patch and the patch's
+/// boundary loop winds around it (winding number ≠ 0 in the projection along d):
+/// the patch is a disc, so by degree its projection then covers the line's point.
+///
+/// (The first version asked only that some triangle be certainly inside its
+/// boundary edges, which is `reference::triangle_patch`'s rule. That claims a
+/// crossing for a line *grazing* a silhouette: through the apex of a fan seen
+/// from the side, or along a folded edge, the projected triangles fold over one
+/// another, the winding number is 0, and a line moved by an ulp misses the
+/// surface altogether. 13 of the first runs' findings were such tangent lines;
+/// none was a leak.)
+fn certainly_crosses(tris: &[[Vec3; 3]], interior: &[[bool; 3]], ray: &Ray) -> bool {
     let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
-    tris.iter().zip(interior).any(|(t, inner)| {
-        let r = triangle(t[0], t[1], t[2], ray);
-        let len = t.map(|v| (v.as_dvec3() - o).length());
-        let signs: Vec<i8> = (0..3)
-            .map(|k| {
-                let band = 64.0 * crate::contract::U * d.length() * len[(k + 1) % 3] * len[(k + 2) % 3];
-                if r.w[k] > band {
-                    1
-                } else if r.w[k] < -band {
-                    -1
-                } else {
-                    0
-                }
-            })
-            .collect();
-        let agree = !(signs.contains(&1) && signs.contains(&-1)) && signs.iter().any(|&s| s != 0);
-        agree && (0..3).all(|k| inner[k] || signs[k] != 0)
-    })
+    let d_len = d.length();
+    let (e1, e2) = (d / d_len).any_orthonormal_pair();
+    let band = |a: DVec3, b: DVec3| 64.0 * crate::contract::U * d_len * a.length() * b.length();
+    let mut angle = 0.0;
+    for (t, inner) in tris.iter().zip(interior) {
+        let a = t.map(|v| v.as_dvec3() - o);
+        let w: [f64; 3] = [0, 1, 2].map(|k| d.dot(a[(k + 1) % 3].cross(a[(k + 2) % 3])));
+        let certain: [i8; 3] = [0, 1, 2].map(|k| {
+            let b = band(a[(k + 1) % 3], a[(k + 2) % 3]);
+            if w[k] > b {
+                1
+            } else if w[k] < -b {
+                -1
+            } else {
+                0
+            }
+        });
+        if certain.iter().all(|&s| s == 1) || certain.iter().all(|&s| s == -1) {
+            return true;
+        }
+        for k in (0..3).filter(|&k| !inner[k]) {
+            if certain[k] == 0 {
+                return false;
+            }
+            // The signed angle the boundary edge vᵢ → vⱼ subtends at the line:
+            // its sine's sign is w's (e1 × e2 = d/‖d‖).
+            let (p, q) = (a[(k + 1) % 3], a[(k + 2) % 3]);
+            let (pp, qq) = (DVec2::new(p.dot(e1), p.dot(e2)), DVec2::new(q.dot(e1), q.dot(e2)));
+            angle += (w[k] / d_len).atan2(pp.dot(qq));
+        }
+    }
+    (angle / core::f64::consts::TAU).round() != 0.0
 }
 
 /// A closed (genus-0, every edge shared by two triangles) mesh: an icosphere of
@@ -211,4 +235,56 @@ fn aimed_ray(u: &mut Unstructured, mesh: &TriangleMesh, edges: &Edges, size: f32
     .clamp(Vec3::splat(-MAX_COORD), Vec3::splat(MAX_COORD));
     let dir = (target - from) * magnitude(u, 10)?;
     Ok(Some((Ray::with_interval(from, dir, f32::NEG_INFINITY, f32::INFINITY), patch)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fan of a square pyramid's apex (0, 0, 1) over the rim ±x, ±y.
+    fn fan() -> (Vec<[Vec3; 3]>, Vec<[bool; 3]>) {
+        let apex = Vec3::Z;
+        let rim = [Vec3::X, Vec3::Y, -Vec3::X, -Vec3::Y];
+        let tris = (0..4).map(|i| [apex, rim[i], rim[(i + 1) % 4]]).collect();
+        (tris, vec![[false, true, true]; 4])
+    }
+
+    #[test]
+    fn a_line_through_the_apex_from_above_crosses() {
+        let (tris, inner) = fan();
+        let down = Ray::with_interval(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z, f32::NEG_INFINITY, f32::INFINITY);
+        assert!(certainly_crosses(&tris, &inner, &down));
+        // Tilted, still inside the cone of directions that see the apex from above.
+        let tilted = Ray::with_interval(Vec3::new(1.0, 0.5, 5.0), Vec3::new(-1.0, -0.5, -4.0), -1e30, 1e30);
+        assert!(certainly_crosses(&tris, &inner, &tilted));
+        // Inside one face: crosses without the winding argument.
+        let face = Ray::with_interval(Vec3::new(0.3, 0.3, 5.0), -Vec3::Z, f32::NEG_INFINITY, f32::INFINITY);
+        assert!(certainly_crosses(&tris, &inner, &face));
+    }
+
+    #[test]
+    fn a_line_grazing_the_apex_from_the_side_does_not() {
+        // Horizontal through the apex: it touches the pyramid at one point, and
+        // moved by an ulp downward (or upward) it misses (or crosses) the fan.
+        // Each triangle is "inside its rim edge", which `reference::triangle_patch`
+        // takes for a certain hit; the winding number is 0.
+        let (tris, inner) = fan();
+        let side = Ray::with_interval(Vec3::new(-5.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0), f32::NEG_INFINITY, 1e30);
+        assert_eq!(triangle_patch(&tris, &inner, &side).verdict, lancer::reference::Verdict::Hit);
+        assert!(!certainly_crosses(&tris, &inner, &side));
+    }
+
+    #[test]
+    fn a_folded_edge_seen_edge_on_does_not_cross() {
+        // Two triangles sharing the edge (0,0,0)–(0,1,0), folded into a roof
+        // (both go down toward −z): a line along x at the ridge grazes it.
+        let (a, b) = (Vec3::ZERO, Vec3::Y);
+        let tris = vec![[a, b, Vec3::new(1.0, 0.5, -1.0)], [b, a, Vec3::new(-1.0, 0.5, -1.0)]];
+        let inner = vec![[false, false, true], [false, false, true]];
+        let ridge = Ray::with_interval(Vec3::new(-5.0, 0.5, 0.0), Vec3::X, f32::NEG_INFINITY, f32::INFINITY);
+        assert!(!certainly_crosses(&tris, &inner, &ridge));
+        // Seen from above, the shared edge is crossed.
+        let above = Ray::with_interval(Vec3::new(0.0, 0.5, 3.0), -Vec3::Z, f32::NEG_INFINITY, f32::INFINITY);
+        assert!(certainly_crosses(&tris, &inner, &above));
+    }
 }
