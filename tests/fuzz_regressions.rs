@@ -4,7 +4,7 @@
 
 use lancer::accel::{Accel, AccelKind, AnyAccel, BruteForce};
 use lancer::glam::Vec3;
-use lancer::numeric::polynomial_roots;
+use lancer::numeric::{polynomial_roots, polynomial_roots_in};
 use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
 use lancer::{Aabb, Cylinder, Hit, Plane, Ray, Shape, TriangleMesh};
 
@@ -125,4 +125,45 @@ fn negative_far_distances_are_padded_outward() {
     assert!(Aabb::new(Vec3::splat(-1.0), Vec3::ONE).intersect(&ray).is_some());
     let hit = every_accel_hits(&wall(0.0), &ray);
     assert!(hit.t < 0.0 && (hit.t as f64 + 8.645019e13 / 1.3675447e23).abs() <= 1e-15, "{hit:?}");
+}
+
+/// Relative distance.
+fn rel(x: f32, want: f64) -> f64 {
+    if want == 0.0 { (x as f64).abs() } else { ((x as f64 - want) / want).abs() }
+}
+
+/// `roots`: the closed-form quadratic of the degree ≤ 4 solver ran in f32 after
+/// scaling the coefficients by a power of two, and h² (or a·c) underflowed when
+/// the coefficients lay ~10³⁰ apart: 7.1x + 1.2·10³⁰x² came out with half its
+/// non-zero root, 6.9·10³⁴ − 1.7·10⁻²⁸x² with the double root 0 instead of
+/// ±6.4·10³⁰. It now runs in f64.
+#[test]
+fn quadratics_with_coefficients_far_apart() {
+    let r = polynomial_roots(&[0.0f32, 7.1054688, 1.1955685e30]);
+    let want = -7.1054688f64 / 1.1955685e30f32 as f64;
+    assert_eq!(r.len(), 2, "{r:?}");
+    assert!(rel(r.as_slice()[0], want) <= 1e-6 && r.as_slice()[1] == 0.0, "{r:?} vs {want:e}");
+    let r = polynomial_roots(&[6.892334e34f32, 0.0, -1.6926082e-28]);
+    let want = (6.892334e34f32 as f64 / 1.6926082e-28f32 as f64).sqrt();
+    assert_eq!(r.len(), 2, "{r:?}");
+    assert!(rel(r.as_slice()[0], -want) <= 1e-6 && rel(r.as_slice()[1], want) <= 1e-6, "{r:?} vs ±{want:e}");
+    // Through the interval form (c₃ = 0 lowers the degree): roots 0 and 4.3·10⁻³⁸, not 2.1·10⁻³⁸.
+    let r = polynomial_roots_in(&[0.0f32, -0.03173828, 7.411377e35, 0.0], 0.0, 1e-4);
+    let want = 0.03173828f32 as f64 / 7.411377e35f32 as f64;
+    assert!(r.len() == 2 && r.as_slice()[0] == 0.0 && rel(r.as_slice()[1], want) <= 1e-6, "{r:?} vs {want:e}");
+}
+
+/// `roots`: Fujiwara's bound took |c₀/c₃|^{1/3} of a ratio that underflowed f32
+/// (−4·10⁻²⁶ + 8·10²⁴x³: 5·10⁻⁵¹), so the search interval collapsed to ±10⁻³⁸
+/// and the root 1.7·10⁻¹⁷ was missed.
+#[test]
+fn root_bound_of_tiny_ratios() {
+    for (c0, c3) in [(-3.9631346e-26f32, 7.96875e24f32), (-3.9631346e-26, 7.96875e31), (-7.2456054e-26, -3.980713e26)] {
+        let r = polynomial_roots(&[c0, 0.0, 0.0, c3]);
+        let want = (-(c0 as f64) / c3 as f64).cbrt();
+        assert!(r.len() == 1 && rel(r.as_slice()[0], want) <= 1e-6, "{c0} + {c3}x³: {r:?} vs {want:e}");
+    }
+    // x⁴ − 10⁻⁴⁵: |c₀|/2 is 0 in f32, its fourth root is not.
+    let r = polynomial_roots(&[-1e-45f32, 0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(r.len(), 2, "{r:?}");
 }

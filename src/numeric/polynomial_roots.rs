@@ -263,25 +263,32 @@ impl<T: Real> Poly<T> {
         &self.c[..=self.n]
     }
 
-    /// Fujiwara's bound (1916), clamped to the finite range.
+    /// Fujiwara's bound (1916), clamped to the finite range. Each term
+    /// |c_{n−k}/c_n|^{1/k} is taken as |c_{n−k}|^{1/k} / |c_n|^{1/k}, so that
+    /// it neither underflows nor overflows where the ratio itself would (for
+    /// −4·10⁻²⁶ + 8·10²⁴x³ the ratio 5·10⁻⁵¹ was 0 in f32, the bound collapsed to
+    /// the smallest normal and the root 1.7·10⁻¹⁷ was missed; found by the
+    /// `roots` fuzz target); padded by γ(8) for the roots' rounding.
     fn root_bound(&self) -> T {
         let n = self.n;
+        let root = |x: T, k: usize| match k {
+            1 => x,
+            2 => x.sqrt(),
+            3 => x.cbrt(),
+            _ => x.sqrt().sqrt(),
+        };
         let lead = self.c[n].abs();
         let mut b = T::ZERO;
         for k in 1..=n {
-            let mut ratio = self.c[n - k].abs() / lead;
+            let mut term = root(self.c[n - k].abs(), k) / root(lead, k);
             if k == n {
-                ratio *= T::from_f64(0.5);
+                // (|c₀|/2)^{1/n}: the half applied after the root (|c₀|/2 may
+                // underflow).
+                term = term * root(T::from_f64(0.5), n);
             }
-            let root = match k {
-                1 => ratio,
-                2 => ratio.sqrt(),
-                3 => ratio.cbrt(),
-                _ => ratio.sqrt().sqrt(),
-            };
-            b = b.max(root);
+            b = b.max(term);
         }
-        let b = b * T::from_f64(2.0);
+        let b = b * T::from_f64(2.0) * (T::ONE + T::gamma(8));
         if b.is_finite() { b.max(T::MIN_POSITIVE) } else { T::MAX }
     }
 
@@ -509,27 +516,34 @@ fn refine<T: Real, E: Evaluate<T>>(p: &E, mut a: T, mut b: T, mut va: T, mut vb:
 }
 
 /// The real roots of a·x² + b·x + c in [lo, hi] (a ≠ 0), by the q-form after an
-/// exact power-of-two scaling (no overflow for any finite coefficients). A
+/// exact power-of-two scaling (no overflow for any finite coefficients), in
+/// `f64` whatever `T` is: the coefficients are exact there, and for `f32` input
+/// nothing can underflow. (In `f32` the scaled h² or a·c underflowed for
+/// coefficients far apart in magnitude: 7.1x + 1.2·10³⁰x² lost h² = 9·10⁻⁶⁰ and
+/// returned half its root −5.9·10⁻³⁰; 6.9·10³⁴ − 1.7·10⁻²⁸x² lost a and returned
+/// the double root 0 instead of ±6.4·10³⁰; found by the `roots` fuzz target.) A
 /// discriminant negative by less than its rounding bound counts as zero: the
 /// double root of a tangent.
 fn quadratic<T: Real>(a: T, b: T, c: T, lo: T, hi: T, out: &mut Roots<T>) {
+    let (a, b, c) = (a.to_f64(), b.to_f64(), c.to_f64());
     let s = a.abs().max(b.abs()).max(c.abs()).pow2_recip();
-    let (a, h, c) = (a * s, b * s * T::from_f64(0.5), c * s);
+    let (a, h, c) = (a * s, b * s * 0.5, c * s);
     // Kahan's difference of products h² − a·c (≤ 1.5 ulp, Jeannerod et al. 2013).
     let ac = a * c;
     let err = (-a).mul_add(c, ac);
     let mut disc = h.mul_add(h, -ac) + err;
-    if disc < T::ZERO {
-        if -disc <= T::gamma(3) * (h * h + ac.abs()) {
-            disc = T::ZERO;
+    if disc < 0.0 {
+        if -disc <= <f64 as Real>::gamma(3) * (h * h + ac.abs()) {
+            disc = 0.0;
         } else {
             return;
         }
     }
     let q = -(h + disc.sqrt().copysign(h));
-    let (r0, r1) = if q == T::ZERO { (T::ZERO, T::ZERO) } else { (q / a, c / q) };
+    let (r0, r1) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
     let (r0, r1) = if r0 <= r1 { (r0, r1) } else { (r1, r0) };
     for r in [r0, r1] {
+        let r = T::from_f64(r);
         if r >= lo && r <= hi && r.is_finite() {
             out.push(r);
         }
