@@ -167,3 +167,21 @@ fn root_bound_of_tiny_ratios() {
     let r = polynomial_roots(&[-1e-45f32, 0.0, 0.0, 0.0, 1.0]);
     assert_eq!(r.len(), 2, "{r:?}");
 }
+
+/// `watertight`: with the conservative slab test a line whose only moving axes
+/// have directions below 10⁻³⁰ (and t_min = −∞) enters the grid's box at
+/// t = −∞; the grid then took its start cell from the point at −∞ (NaN) and
+/// leaked. Here the line lies inside the box between two walls.
+#[test]
+fn grid_walk_from_an_infinite_entry() {
+    let (a, b) = (wall(0.0), wall(1.0));
+    let n = a.positions().len() as u32;
+    let positions = [a.positions(), b.positions()].concat();
+    let indices = a.indices().iter().copied().chain(b.indices().iter().map(|t| t.map(|i| i + n))).collect();
+    let mesh = TriangleMesh::new(positions, indices).unwrap();
+    let ray =
+        Ray::with_interval(Vec3::new(0.5, 0.5, 0.25), Vec3::new(-1e-32, 0.0, 1e-33), f32::NEG_INFINITY, f32::INFINITY);
+    let hit = every_accel_hits(&mesh, &ray);
+    // The first crossing on the whole line: the wall x = 1, at t = −5·10³¹.
+    assert!((hit.t as f64 + 5e31).abs() <= 1e26, "{hit:?}");
+}

@@ -284,7 +284,7 @@ impl<T: Real> Poly<T> {
             if k == n {
                 // (|c₀|/2)^{1/n}: the half applied after the root (|c₀|/2 may
                 // underflow).
-                term = term * root(T::from_f64(0.5), n);
+                term *= root(T::from_f64(0.5), n);
             }
             b = b.max(term);
         }

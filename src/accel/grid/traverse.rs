@@ -105,6 +105,12 @@ pub(super) fn walk(grid: &Grid, ray: &Ray, mut t_max: f32, mut visit: impl FnMut
     }
     let l = &grid.layout;
     let Some((t_start, _)) = SlabRay::new(ray).intersect(&l.bounds, ray.t_min, t_max) else { return };
+    // The conservative slab test gives −∞ for a line that (with t_min = −∞)
+    // enters the box beyond the f32 range, e.g. along directions below 10⁻³⁰
+    // (`SlabRay`); no hit lies there, and the start cell must come from a finite
+    // point. (At −∞ the point was NaN and the walk began in the wrong cell:
+    // found by the `watertight` target, a leak through the grid only.)
+    let t_start = t_start.max(-f32::MAX);
     let crossing = |a: usize, i: u32| (l.plane(a, i) - ray.origin[a]) / ray.dir[a];
     let p = ray.at(t_start);
     let mut cell = [0u32; 3];
