@@ -365,9 +365,11 @@ proptest! {
     #[test]
     fn reflection_is_unit_coplanar_and_mirrors_the_angle(c in case_strategy()) {
         check_all(&reflection_errors(c), "reflection", &c)?;
-        // And it stays on the incident side.
+        // And it stays on the incident side — where that side is decided: r·n =
+        // −i·n up to ~3u·|i| of rounding, so at grazing incidence (|i·n| within
+        // 8u) its sign is noise (a proptest case had i·n ≈ 10⁻⁸).
         let r = reflect(c.i, c.n);
-        prop_assert!(r.dot(c.n) * c.i.dot(c.n) <= 0.0);
+        prop_assert!(r.dot(c.n) * c.i.dot(c.n) <= 0.0 || c.i.dot(c.n).abs() <= 8.0 * f32::EPSILON);
     }
 
     #[test]
