@@ -113,3 +113,53 @@ fn non_regular_files_are_refused() {
         one_line_error(&trace(&fixture("octahedron.obj"), "/dev/zero"), "/dev/zero", None);
     }
 }
+
+/// `lancer render` refuses absurd sizes and sample counts before rendering
+/// anything (docs/input-policy.md, hard limits): one line naming the cause,
+/// exit status 2, no image written.
+#[test]
+fn render_limits() {
+    let scene = fixture("cornell_box.toml");
+    let png = tmp("limits.png");
+    let _ = std::fs::remove_file(&png);
+    let cases: [(&[&str], &str); 8] = [
+        (&["--width", "16385", "--height", "1"], "exceeds the image limits"),
+        (&["--width", "16384", "--height", "16384"], "exceeds the image limits"),
+        (&["--width", "0", "--height", "8"], "resolution must be at least 1 x 1"),
+        (&["--spp", "0"], "samples per pixel must be in 1..=4096"),
+        (&["--spp", "4097"], "samples per pixel must be in 1..=4096"),
+        (&["--max-depth", "65"], "max depth must be at most 64"),
+        (&["--area", "grid", "--area-samples", "65"], "area-light samples must be in 1..=4096"),
+        (&["--area", "monte-carlo", "--area-samples", "4097"], "area-light samples must be in 1..=4096"),
+    ];
+    for (extra, cause) in cases {
+        let mut args = vec!["render", scene.as_str(), "--out", png.to_str().unwrap(), "--quiet"];
+        args.extend_from_slice(extra);
+        let out = lancer(&args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(!err.contains("panicked") && err.trim_end().lines().count() == 1, "{extra:?}: {err}");
+        assert!(err.starts_with("lancer: error: ") && err.contains(cause), "{extra:?}: {err} should say {cause}");
+        assert!(!png.exists(), "{extra:?} wrote an image");
+    }
+    // The largest accepted sizes are not refused by the limit check itself: a
+    // 16384 × 1 strip of a one-sphere scene renders.
+    let tiny = write(
+        "strip.toml",
+        b"[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\nwidth = 4\nheight = 4\n\n[[object]]\nshape = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    );
+    let out =
+        lancer(&["render", &tiny, "--out", png.to_str().unwrap(), "--quiet", "--width", "16384", "--height", "1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::remove_file(&png);
+}
+
+/// A malformed render scene file: one line naming the file and line, exit 2.
+#[test]
+fn malformed_render_scene() {
+    let bad = write("bad-render.toml", b"[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nfov = \"wide\"\n");
+    let png = tmp("bad.png");
+    let out = lancer(&["render", &bad, "--out", png.to_str().unwrap(), "--quiet"]);
+    one_line_error(&out, &bad, None);
+    assert!(!png.exists());
+}

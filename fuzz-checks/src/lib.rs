@@ -18,6 +18,8 @@
 //! | `obj` | the OBJ reader: errors name a real line, meshes are valid, numbering = tobj's |
 //! | `scene` | the TOML scene loader: one-line errors naming file and line; loaded scenes keep the shape contract under every accelerator |
 //! | `rays` | ray and hit files: length errors, bit-exact round trips, decoded rays traced under the contract |
+//! | `torus` | the torus (quartic, bracketed solver) alone and instanced: the contract, and its documented bound — hit points within 24·E + u·|t|·|d| of the surface, lines dipping deeper into the tube hit |
+//! | `whitted` | the Whitted tracer on tiny arbitrary worlds, a few pixels: finite non-negative radiance, depth ≤ max_depth, path weights in [0, 1], rays per sample within the recursion's bound |
 
 pub mod accel;
 pub mod contract;
@@ -28,7 +30,9 @@ pub mod rays;
 pub mod roots;
 pub mod scene;
 pub mod shapes;
+pub mod torus;
 pub mod watertight;
+pub mod whitted;
 
 /// A fuzz target: its name (the `fuzz/fuzz_targets/<name>.rs` file and the
 /// `fuzz/corpus/<name>/` directory) and its check.
@@ -49,4 +53,6 @@ pub const TARGETS: &[Target] = &[
     Target { name: "obj", check: obj::check },
     Target { name: "scene", check: scene::check },
     Target { name: "rays", check: rays::check },
+    Target { name: "torus", check: torus::check },
+    Target { name: "whitted", check: whitted::check },
 ];

@@ -1,0 +1,6 @@
+//! Fuzz target `whitted`: see `lancer_fuzz_checks::whitted` for what it checks.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| lancer_fuzz_checks::whitted::check(data));
