@@ -95,7 +95,7 @@ fn check_bound(torus: &Torus, ray: &Ray, hit: Option<f32>, what: &str) {
     }
     let (t_in, t_out) = ((-h - disc.sqrt()) / a, (-h + disc.sqrt()) / a);
     let (t0, t1) = (t_in.max(ray.t_min as f64), t_out.min(ray.t_max as f64));
-    if !(t0 < t1) || !t0.is_finite() || phi(torus, o, d, t0) <= bound(t0) {
+    if t0.partial_cmp(&t1) != Some(core::cmp::Ordering::Less) || !t0.is_finite() || phi(torus, o, d, t0) <= bound(t0) {
         return;
     }
     // The deepest of 256 samples along the chord.
