@@ -17,7 +17,7 @@ use lancer::render::{
     RenderSettings, Whitted, World,
 };
 use lancer::scene::Geometry;
-use lancer::{Camera, ConvexPolygon, Instance, Plane, Ray, Sphere, Transform, TriangleMesh};
+use lancer::{Camera, ConvexPolygon, Instance, Plane, Ray, Sphere, SurfacePoint, Transform, TriangleMesh};
 
 const U: f64 = 1.0 / 16_777_216.0;
 
@@ -113,7 +113,10 @@ fn glass_slab_exits_parallel_to_the_entry() {
         let th2 = (th.sin() / 1.5).asin();
         let expected = entry_x + th2.tan();
         assert!((out.ray.origin.x as f64 - expected).abs() < 1e-4 + 64.0 * U * expected.abs(), "{deg}°");
-        assert!(out.ray.origin.y < 0.0 && out.ray.origin.y > -1e-4, "the exit ray starts just below the slab");
+        // Below the slab by twice the triangle's spawn error: its watertight band
+        // γ(16)·(distance to the farthest vertex ≤ the slab's diagonal, 142) ≈ 1.4e-4.
+        let below = 2.0 * 17.0 * U * 142.0;
+        assert!(out.ray.origin.y < 0.0 && out.ray.origin.y as f64 > -below, "the exit ray starts just below the slab");
         assert_eq!(stats.total_internal_reflection, 0);
     }
     eprintln!("glass slab: worst exit-direction error {:.2} u (rad)", worst / U);
@@ -228,10 +231,10 @@ impl EdgeScene {
         let mut rng = Pcg32::new(seed, 7);
         let mut stats = RayStats::default();
         let p = Vec3::new(x, 0.0, 0.0);
-        // The floor point is exact; its error bound is the offset's minimum.
-        let err = Vec3::splat(1e-6);
+        // The floor point is exact; 1e-6 stands for a hit point's error bound.
+        let sp = SurfacePoint { p, error: 1e-6, normal: Vec3::Y };
         let white = Material::lambert(Vec3::ONE);
-        let f = w.direct(p, err, Vec3::Y, Vec3::Y, Vec3::Y, &white, &mut rng, &mut stats);
+        let f = w.direct(&sp, Vec3::Y, Vec3::Y, Vec3::Y, &white, &mut rng, &mut stats);
         (f.x as f64 * std::f64::consts::PI, stats)
     }
 

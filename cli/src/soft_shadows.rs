@@ -72,7 +72,8 @@ fn reference(x: f64, z: f64) -> f64 {
 fn estimate(w: &Whitted<'_>, x: f32, z: f32, rng: &mut Pcg32, stats: &mut RayStats) -> f64 {
     let white = Material::lambert(Vec3::ONE);
     let p = Vec3::new(x, 0.0, z);
-    let f = w.direct(p, Vec3::splat(1e-6), Vec3::Y, Vec3::Y, Vec3::Y, &white, rng, stats);
+    let sp = lancer::SurfacePoint { p, error: 1e-6, normal: Vec3::Y };
+    let f = w.direct(&sp, Vec3::Y, Vec3::Y, Vec3::Y, &white, rng, stats);
     f.x as f64 * std::f64::consts::PI
 }
 

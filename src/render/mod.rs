@@ -17,7 +17,6 @@
 //! | `sampling.rs` | grid / stratified / Monte Carlo area sampling, pixel samples, disk and cone maps |
 //! | `rng.rs` | PCG32 |
 //! | `media.rs` | the stack of enclosing dielectrics |
-//! | `offset.rs` | secondary-ray origins off the surface |
 //! | `whitted.rs` | the integrator |
 //! | `stats.rs` | rays traced and saved, by kind |
 //! | `image.rs` | linear RGB buffer, sRGB encoding, size guards |
@@ -28,7 +27,6 @@ mod image;
 mod light;
 mod material;
 mod media;
-pub mod offset;
 pub mod penumbra;
 mod rng;
 mod sampling;

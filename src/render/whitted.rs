@@ -23,11 +23,10 @@
 //! reflection ray without a mirror term; no ray under the weight threshold; and a
 //! scene without area lights never enters their code.
 
-use super::offset::{hit_error, offset_origin, spawn_ray};
 use super::sampling::pixel_sample;
 use super::{Image, Light, Material, MediumStack, Pcg32, RayStats, RenderSettings, World};
 use crate::optics::{reflect, refract};
-use crate::{Camera, Hit, Ray, Shape};
+use crate::{Camera, Hit, Ray, Shape, SurfacePoint};
 use glam::Vec3;
 
 /// What a ray was for.
@@ -247,7 +246,9 @@ impl<'w> Whitted<'w> {
         let scene = self.world.scene();
         let (object, mat) = self.world.material_at(h.prim);
         let Some(d) = ray.dir.try_normalize() else { return self.settings.background };
-        let p = ray.at(h.t);
+        // The hit point with its shape's own error bound (`Shape::spawn_error`, through
+        // instances and meshes): every secondary ray leaves from there.
+        let sp = SurfacePoint::new(scene, ray, h);
         let wo = -d;
         let ng = h.normal;
         // Normals are not flipped toward rays by the kernel; the side the ray comes
@@ -258,12 +259,10 @@ impl<'w> Whitted<'w> {
             let s = scene.shading_normal(h);
             if s.dot(nf) < 0.0 { -s } else { s }
         };
-        let bounds = scene.objects().get(object).map_or(crate::Aabb::INFINITE, |o| o.bounds());
-        let error = hit_error(ray, p, &bounds);
 
         let mut color = mat.emission + mat.diffuse * self.settings.ambient;
         if mat.has_local() {
-            color += self.direct_observed(p, error, nf, ns, wo, mat, depth, ctx);
+            color += self.direct_observed(&sp, nf, ns, wo, mat, depth, ctx);
         } else {
             ctx.stats.skipped_shadow_no_local += self.shadow_rays_per_hit;
         }
@@ -299,7 +298,7 @@ impl<'w> Whitted<'w> {
                     // An interpolated normal can reflect below the surface.
                     r = reflect(d, nf);
                 }
-                let next = spawn_ray(p, error, ng, r);
+                let next = sp.spawn_ray(r);
                 color += kr * self.radiance(&next, RayKind::Reflection, depth + 1, weight * kr, media, ctx);
             }
         } else {
@@ -312,7 +311,7 @@ impl<'w> Whitted<'w> {
                 ctx.stats.media_overflow += 1;
                 *media
             });
-            let next = spawn_ray(p, error, ng, t);
+            let next = sp.spawn_ray(t);
             color += kt * self.radiance(&next, RayKind::Refraction, depth + 1, weight * kt, &beyond, ctx);
         }
         color
@@ -332,15 +331,14 @@ impl<'w> Whitted<'w> {
         }
     }
 
-    /// The light reflected toward `wo` by the local model at `p` (hit-point error
-    /// bound `error`, geometric normal `nf` and shading normal `ns`, both on the
-    /// viewer's side): Σ over lights of f·E with shadow rays as any-hit queries,
+    /// The light reflected toward `wo` by the local model at the surface point `sp`
+    /// (its point, error bound and geometric normal; `nf` is that normal turned to the
+    /// viewer's side, `ns` the shading normal on the same side): Σ over lights of f·E with shadow rays as any-hit queries,
     /// each area light estimated by the settings' strategy.
     #[allow(clippy::too_many_arguments)]
     pub fn direct(
         &self,
-        p: Vec3,
-        error: Vec3,
+        sp: &SurfacePoint,
         nf: Vec3,
         ns: Vec3,
         wo: Vec3,
@@ -349,14 +347,13 @@ impl<'w> Whitted<'w> {
         stats: &mut RayStats,
     ) -> Vec3 {
         let mut ctx = Ctx { rng, stats, observer: &mut () };
-        self.direct_observed(p, error, nf, ns, wo, mat, 0, &mut ctx)
+        self.direct_observed(sp, nf, ns, wo, mat, 0, &mut ctx)
     }
 
     #[allow(clippy::too_many_arguments)]
     fn direct_observed<O: RayObserver>(
         &self,
-        p: Vec3,
-        error: Vec3,
+        sp: &SurfacePoint,
         nf: Vec3,
         ns: Vec3,
         wo: Vec3,
@@ -366,7 +363,7 @@ impl<'w> Whitted<'w> {
     ) -> Vec3 {
         let scene = self.world.scene();
         // Every shadow ray leaves on the viewer's side of the surface.
-        let origin = offset_origin(p, error, nf, nf);
+        let (p, origin) = (sp.p, sp.spawn_origin(nf));
         let mut sum = Vec3::ZERO;
         let shadow = |ray: Ray, ctx: &mut Ctx<'_, O>| {
             let occluded = scene.occluded(&ray);

@@ -2,7 +2,7 @@
 //! check that the point lies on the inner side of every edge.
 
 use super::Shape;
-use super::planar::{Projection, newell_normal, ray_plane_t, signed_area2};
+use super::planar::{Projection, newell_normal, planar_spawn_error, ray_plane_t, signed_area2};
 use crate::{Aabb, Hit, Ray};
 use alloc::vec::Vec;
 use glam::{Vec2, Vec3};
@@ -151,6 +151,10 @@ pub(crate) fn pad(b: Aabb) -> Aabb {
 }
 
 impl Shape for ConvexPolygon {
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        planar_spawn_error(self.vertices[0], self.normal, p)
+    }
+
     fn bounds(&self) -> Aabb {
         self.bounds
     }

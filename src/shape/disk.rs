@@ -1,7 +1,7 @@
 //! The disk: a plane hit inside a radius.
 
 use super::Shape;
-use super::planar::ray_plane_t;
+use super::planar::{planar_spawn_error, ray_plane_t};
 use crate::float::{atan2, sqrt};
 use crate::{Aabb, Hit, Ray};
 use glam::Vec3;
@@ -45,6 +45,10 @@ impl Disk {
 }
 
 impl Shape for Disk {
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        planar_spawn_error(self.center, self.normal, p)
+    }
+
     fn bounds(&self) -> Aabb {
         // Pad by a few ulps of the extent so that rounded hit points stay inside.
         let h = self.half_extent() * (1.0 + 4.0 * f32::EPSILON) + self.center.abs() * (4.0 * f32::EPSILON);

@@ -20,6 +20,25 @@ pub(crate) fn ray_plane_t(ray: &Ray, point: Vec3, normal: Vec3) -> Option<f32> {
     ray.contains(t).then_some(t)
 }
 
+/// [`Shape::spawn_error`](super::Shape::spawn_error) of a planar shape through
+/// `point` with normal `normal` (unit up to rounding) at the point `p` near a hit:
+/// p's distance to the plane, in f64, plus the band [`ray_plane_t`] needs to see
+/// a ray from p on the right side — its numerator n·(p₀ − o) carries at most
+/// γ(4)·|p₀ − o| (the subtraction and the dot product) and forming o from p at
+/// most γ(2)·|p|; γ(8) and γ(4) keep a factor 2 for the offset's own rounding.
+pub(crate) fn planar_spawn_error(point: Vec3, normal: Vec3, p: Vec3) -> Option<f32> {
+    let n = normal.as_dvec3();
+    let len = n.length();
+    if !(len > 0.0) || !len.is_finite() {
+        return None;
+    }
+    let rel = point.as_dvec3() - p.as_dvec3();
+    let dist = (rel.dot(n) / len).abs();
+    let band =
+        crate::numeric::gamma(8) as f64 * rel.length() + crate::numeric::gamma(4) as f64 * p.abs().max_element() as f64;
+    super::bound_f32(dist + band)
+}
+
 /// The axis a planar shape is projected along: the one where its normal is largest,
 /// so that the projection loses the least area (Haines, "Point in Polygon
 /// Strategies", Graphics Gems IV).
@@ -80,4 +99,68 @@ pub(crate) fn newell_normal(vertices: &[Vec3]) -> Vec3 {
         sum += glam::DVec3::new((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
     }
     sum.normalize_or_zero().as_vec3()
+}
+
+#[cfg(test)]
+mod tests {
+    use alloc::boxed::Box;
+    use crate::render::Pcg32;
+    use crate::{ConvexPolygon, Disk, Plane, Ray, Shape, SurfacePoint};
+    use glam::Vec3;
+
+    /// Rays spawned from hits on planes, disks and convex polygons of sizes
+    /// 1e-3..1e4 placed up to 1e5 sizes from the origin, seen from up to 1e4
+    /// sizes away, start on the side they go to (f64 signed distance to the
+    /// stored plane) and never re-hit the shape: reflected rays leave it, rays
+    /// continuing through it do not meet it again.
+    #[test]
+    fn spawned_rays_leave_planar_shapes() {
+        let mut rng = Pcg32::new(11, 3);
+        let mut f = move || rng.next_f32();
+        let (mut tested, mut offsets) = (0, 0.0f64);
+        for k in 0..30_000 {
+            let size = 10f32.powf(f() * 7.0 - 3.0);
+            let unit = |f: &mut dyn FnMut() -> f32| {
+                Vec3::new(f() - 0.5, f() - 0.5, f() - 0.5).try_normalize().unwrap_or(Vec3::Y)
+            };
+            let center = unit(&mut f) * size * 10f32.powf(f() * 5.0);
+            let n = unit(&mut f);
+            let shape: Box<dyn Shape> = match k % 3 {
+                0 => Box::new(Plane::new(center, n).unwrap()),
+                1 => Box::new(Disk::new(center, n, size).unwrap()),
+                _ => {
+                    let (t, b) = crate::orthonormal_basis(n);
+                    let v = [(1.0, 0.0), (0.0, 1.0), (-1.0, -0.5)].map(|(x, y)| center + (t * x + b * y) * size);
+                    // Far from the origin a small triangle can round to a sliver
+                    // the constructor refuses.
+                    let Ok(p) = ConvexPolygon::new(&v) else { continue };
+                    Box::new(p)
+                }
+            };
+            let target = center + (unit(&mut f) * 0.5 * size);
+            let dist = size * 10f32.powf(f() * 4.0);
+            let origin = target + unit(&mut f) * dist;
+            let ray = Ray::new(origin, target - origin);
+            let Some(hit) = shape.intersect(&ray) else { continue };
+            let sp = SurfacePoint::new(&*shape, &ray, &hit);
+            let side = |o: Vec3| (o.as_dvec3() - center.as_dvec3()).dot(n.as_dvec3());
+            let d = ray.dir;
+            let reflected = crate::optics::reflect(d, hit.normal);
+            for (dir, sign) in [(reflected, -1.0), (d, 1.0)] {
+                if dir.dot(hit.normal).abs() < 1e-3 * dir.length() {
+                    continue; // grazing: the side is not decided by the offset
+                }
+                let out = sp.spawn_ray(dir);
+                // The origin's side is the one the direction goes to.
+                let want = dir.as_dvec3().dot(n.as_dvec3()).signum();
+                assert!(side(out.origin) * want > 0.0, "wrong side: {ray:?} dir {dir} shape {k}");
+                assert!(shape.intersect(&out).is_none(), "re-hit: {ray:?} {sign} shape {k}");
+                offsets = offsets.max((out.origin.as_dvec3() - sp.p.as_dvec3()).length() / size as f64);
+            }
+            tested += 1;
+        }
+        assert!(tested > 10_000, "{tested}");
+        // The offset stays a few ulps of the magnitudes (here ≤ 1e5 sizes): < 1e-1 sizes.
+        assert!(offsets < 0.1, "largest offset {offsets} sizes");
+    }
 }

@@ -1,7 +1,7 @@
 //! The infinite plane.
 
 use super::Shape;
-use super::planar::ray_plane_t;
+use super::planar::{planar_spawn_error, ray_plane_t};
 use crate::{Aabb, Hit, Ray, orthonormal_basis};
 use glam::Vec3;
 
@@ -59,6 +59,10 @@ impl Plane {
 }
 
 impl Shape for Plane {
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        planar_spawn_error(self.point, self.normal, p)
+    }
+
     fn bounds(&self) -> Aabb {
         // Axis-aligned planes have a flat box; all others fill space. Aligned
         // means the other two components are 0: a normal tilted by up to ~2⁻¹²

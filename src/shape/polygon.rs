@@ -4,7 +4,7 @@
 
 use super::Shape;
 use super::convex_polygon::{PlanarPolygon, PolygonError, pad, validate_planar};
-use super::planar::{Projection, ray_plane_t};
+use super::planar::{Projection, planar_spawn_error, ray_plane_t};
 use crate::{Aabb, Hit, Ray};
 use alloc::vec::Vec;
 use glam::{Vec2, Vec3};
@@ -127,6 +127,10 @@ pub(crate) fn winding_number(points: &[Vec2], p: Vec2) -> i32 {
 }
 
 impl Shape for Polygon {
+    fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
+        planar_spawn_error(self.vertices[0], self.normal, p)
+    }
+
     fn bounds(&self) -> Aabb {
         self.bounds
     }
