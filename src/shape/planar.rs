@@ -103,9 +103,9 @@ pub(crate) fn newell_normal(vertices: &[Vec3]) -> Vec3 {
 
 #[cfg(test)]
 mod tests {
-    use alloc::boxed::Box;
     use crate::render::Pcg32;
     use crate::{ConvexPolygon, Disk, Plane, Ray, Shape, SurfacePoint};
+    use alloc::boxed::Box;
     use glam::Vec3;
 
     /// Rays spawned from hits on planes, disks and convex polygons of sizes
