@@ -7,7 +7,8 @@
 //! - hit/miss agree exactly;
 //! - t agrees bit for bit with the same primitive, or the accelerator reports a tie:
 //!   another primitive, checked to be a genuine hit at the reported t, beyond
-//!   brute force's t by at most the triangle test's error bound (`tie_tolerance`).
+//!   brute force's t by at most the two triangles' t error bounds
+//!   (`lancer::reference::tie_tolerance`, with the sliver term).
 //!   Ties arise between coplanar or
 //!   identical primitives, whose computed t differ by rounding: a box whose entry t
 //!   rounds one ulp past the current best hit is rightly culled (Ize's bound is on
@@ -25,6 +26,7 @@ use common::Rng;
 use lancer::accel::{Accel, AccelKind, AnyAccel, BruteForce, Primitives, ShapeList};
 use lancer::glam::Vec3;
 use lancer::procedural::icosphere;
+use lancer::reference::{is_primitive_hit, tie_tolerance};
 use lancer::scene::{Geometry, Scene};
 use lancer::{Disk, Hit, Instance, Plane, Ray, Shape, Sphere, Transform, Triangle, TriangleMesh};
 use proptest::prelude::*;
@@ -159,7 +161,9 @@ fn compare<P: Primitives, A: Accel<P>>(
             (None, None) => {}
             (Some(w), Some(g)) => {
                 let same = w.t.to_bits() == g.t.to_bits() && w.prim == g.prim;
-                let tie = g.t >= w.t && g.t - w.t <= tie_tolerance(prims, ray, &w, &g) && is_hit_at(prims, ray, g);
+                let tie = g.t >= w.t
+                    && (g.t - w.t) as f64 <= tie_tolerance(prims, ray, &w, &g)
+                    && is_primitive_hit(prims, ray, &g);
                 if !same && !tie {
                     return Err(format!(
                         "{name}: ray {k} {ray:?}: t {} (prim {}) vs brute {} (prim {})",
@@ -174,46 +178,6 @@ fn compare<P: Primitives, A: Accel<P>>(
         }
     }
     Ok(())
-}
-
-/// How far an accelerator's t may lie beyond brute force's when it reports another
-/// primitive (a tie). Both t are rounded values of nearly the same exact distance;
-/// the watertight test's t carries an error of a few u·R/|d| / cos θ, R the distance
-/// from the origin to the triangle's farthest vertex (helper measurements in
-/// tests/triangle.rs: ≤ 1.01 S). 16× that, for either primitive.
-fn tie_tolerance<P: Primitives>(prims: &P, ray: &Ray, a: &Hit, b: &Hit) -> f32 {
-    let reach = |h: &Hit| -> (f32, f32) {
-        let corners: Vec<Vec3> = match prims.polygon(h.prim as usize) {
-            Some(v) => v.to_vec(),
-            None => {
-                let bb = prims.prim_bounds(h.prim as usize);
-                (0..8)
-                    .map(|k| {
-                        Vec3::new(
-                            if k & 1 == 0 { bb.min.x } else { bb.max.x },
-                            if k & 2 == 0 { bb.min.y } else { bb.max.y },
-                            if k & 4 == 0 { bb.min.z } else { bb.max.z },
-                        )
-                    })
-                    .collect()
-            }
-        };
-        let r = corners.iter().map(|c| (*c - ray.origin).length()).fold(0.0, f32::max);
-        let cos = if h.normal == Vec3::ZERO { 1.0 } else { h.normal.dot(ray.dir.normalize()).abs() };
-        (r, cos.max(1e-3))
-    };
-    let ((ra, ca), (rb, cb)) = (reach(a), reach(b));
-    16.0 * f32::EPSILON * 0.5 * (ra / ca).max(rb / cb) / ray.dir.length()
-}
-
-/// Whether the reported tie is a real hit of that primitive at that t.
-fn is_hit_at<P: Primitives>(prims: &P, ray: &Ray, hit: Hit) -> bool {
-    let Some(prep) = prims.prepare(ray) else { return false };
-    (0..prims.len()).any(|i| {
-        prims
-            .prim_intersect(i, &prep, f32::INFINITY)
-            .is_some_and(|h| h.prim == hit.prim && h.t.to_bits() == hit.t.to_bits())
-    })
 }
 
 fn check_all_kinds<P: Primitives>(prims: &P, rays: &[Ray]) -> Result<(), String> {

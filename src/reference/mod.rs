@@ -29,12 +29,14 @@
 //! input satisfies except products of subnormals.
 
 mod ellipsoid;
+mod f32_bounds;
 mod quadratic;
 mod sphere;
 mod torus;
 mod triangle;
 
 pub use ellipsoid::ellipsoid;
+pub use f32_bounds::{is_primitive_hit, tie_tolerance, watertight_t_bound};
 pub use quadratic::{QuadraticReference, discriminant, quadratic};
 pub use sphere::sphere;
 pub use torus::torus;

@@ -4,8 +4,8 @@
 
 use super::report::{Report, Tally};
 use crate::accel::{Accel, BruteForce, Primitives};
+use crate::reference::{is_primitive_hit, tie_tolerance};
 use crate::{Hit, Ray};
-use glam::Vec3;
 use std::format;
 use std::vec::Vec;
 
@@ -37,8 +37,9 @@ pub fn check_accel_against_brute<P: Primitives, A: Accel<P>>(prims: &P, accel: &
 /// same bit for bit except for ties. Failures by kind:
 /// - `"missed hit"` / `"extra hit"`: hit/miss differs (severity ∞);
 /// - `"wrong hit"`: another t, and not a tie: a tie is another primitive, itself hit
-///   at the reported t, beyond brute force's t by at most 16·u·R/(|d| cos θ) (the
-///   watertight test's t error bound, R the farthest vertex from the origin) —
+///   at the reported t, beyond brute force's t by at most the two primitives' t
+///   error bounds ([`crate::reference::tie_tolerance`]: the watertight test's
+///   16·u·R/(|d| cos θ), R the farthest vertex from the origin, plus its sliver term) —
 ///   coplanar or identical primitives round their t differently, and a node whose
 ///   entry t rounds one ulp past the best hit is rightly culled. Severity: the t
 ///   difference in units of that tolerance (negative differences too: a closer hit
@@ -62,9 +63,9 @@ where
             (Some(w), Some(g)) => {
                 let same = w.t.to_bits() == g.t.to_bits() && w.prim == g.prim;
                 let tol = tie_tolerance(prims, ray, &w, &g);
-                let tie = g.t >= w.t && g.t - w.t <= tol && is_hit_at(prims, ray, g);
+                let tie = g.t >= w.t && (g.t - w.t) as f64 <= tol && is_primitive_hit(prims, ray, &g);
                 if !same && !tie {
-                    tally.fail("wrong hit", ((g.t - w.t).abs() / tol) as f64, Some(*ray), detail);
+                    tally.fail("wrong hit", (g.t - w.t).abs() as f64 / tol, Some(*ray), detail);
                     continue;
                 }
             }
@@ -88,41 +89,4 @@ where
         tally.pass();
     }
     tally.finish()
-}
-
-/// How far a tie's t may lie beyond brute force's: 16·u·R/(|d| cos θ) for the
-/// worse of the two primitives (R: farthest vertex or box corner from the origin).
-fn tie_tolerance<P: Primitives>(prims: &P, ray: &Ray, a: &Hit, b: &Hit) -> f32 {
-    let reach = |h: &Hit| -> (f32, f32) {
-        let corners: Vec<Vec3> = match prims.polygon(h.prim as usize) {
-            Some(v) => v.to_vec(),
-            None => {
-                let bb = prims.prim_bounds(h.prim as usize);
-                (0..8)
-                    .map(|k| {
-                        Vec3::new(
-                            if k & 1 == 0 { bb.min.x } else { bb.max.x },
-                            if k & 2 == 0 { bb.min.y } else { bb.max.y },
-                            if k & 4 == 0 { bb.min.z } else { bb.max.z },
-                        )
-                    })
-                    .collect()
-            }
-        };
-        let r = corners.iter().map(|c| (*c - ray.origin).length()).fold(0.0, f32::max);
-        let cos = if h.normal == Vec3::ZERO { 1.0 } else { h.normal.dot(ray.dir.normalize()).abs() };
-        (r, cos.max(1e-3))
-    };
-    let ((ra, ca), (rb, cb)) = (reach(a), reach(b));
-    16.0 * f32::EPSILON * 0.5 * (ra / ca).max(rb / cb) / ray.dir.length()
-}
-
-/// Whether `hit` is a real hit of its primitive at its t.
-fn is_hit_at<P: Primitives>(prims: &P, ray: &Ray, hit: Hit) -> bool {
-    let Some(prep) = prims.prepare(ray) else { return false };
-    (0..prims.len()).any(|i| {
-        prims
-            .prim_intersect(i, &prep, f32::INFINITY)
-            .is_some_and(|h| h.prim == hit.prim && h.t.to_bits() == hit.t.to_bits())
-    })
 }

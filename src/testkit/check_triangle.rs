@@ -65,17 +65,11 @@ where
         let vs = [a, b, c].map(|p| p.as_dvec3() - o);
         let reach = vs.iter().map(|p| p.length()).fold(0.0, f64::max);
         let d_len = d.length();
-        let n = (vs[1] - vs[0]).cross(vs[2] - vs[0]);
-        let cos = if n.length() > 0.0 { (n.dot(d) / (n.length() * d_len)).abs() } else { 0.0 };
-        // t = Σ bᵢ·zᵢ (the depths zᵢ = (vᵢ − o)·d/|d|²): an error δb in the
-        // barycentrics moves t by ≤ δb·(max z − min z). That is the dominant term
-        // for slivers, whose barycentrics are ill-conditioned (b_tol below).
+        // The barycentrics' tolerance: the edge functions' f32 rounding over their sum.
         let sum = (r.w[0] + r.w[1] + r.w[2]).abs();
         let b_tol = 64.0 * U * d_len * reach * reach / sum;
-        let z = vs.map(|p| p.dot(d) / (d_len * d_len));
-        let spread =
-            z.iter().copied().fold(f64::NEG_INFINITY, f64::max) - z.iter().copied().fold(f64::INFINITY, f64::min);
-        let t_tol = |t_err: f64| 16.0 * U * reach / (d_len * cos.max(1e-12)) + b_tol.min(1.0) * spread + t_err;
+        let t_bound = reference::watertight_t_bound([a, b, c], &ray);
+        let t_tol = |t_err: f64| t_bound + t_err;
         // Within the f32 blur of an edge?
         let near_edge = (0..3).any(|k| {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
