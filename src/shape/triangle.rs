@@ -18,7 +18,6 @@ use glam::{DVec3, Vec3};
 pub struct WatertightRay {
     origin: Vec3,
     kx: usize,
-    ky: usize,
     kz: usize,
     sx: f32,
     sy: f32,
@@ -56,7 +55,6 @@ impl WatertightRay {
         Some(WatertightRay {
             origin: ray.origin,
             kx,
-            ky,
             kz,
             sx: d[kx] * sz,
             sy: d[ky] * sz,
@@ -70,7 +68,29 @@ impl WatertightRay {
     /// barycentrics p = (1−u−v)·v0 + u·v1 + v·v2. Both faces count.
     #[inline(always)]
     pub fn intersect(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<(f32, f32, f32)> {
-        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        // The permutation as constants: indexing a Vec3 by a run-time axis is a
+        // `match` per access (twelve per triangle, measured 40% of the test's
+        // instructions); one branch on the ray's permutation, the same every
+        // triangle of the ray and so predicted, selects a copy with fixed axes.
+        match (self.kz, self.kx) {
+            (0, 1) => self.intersect_axes::<1, 2, 0>(v0, v1, v2),
+            (0, _) => self.intersect_axes::<2, 1, 0>(v0, v1, v2),
+            (1, 2) => self.intersect_axes::<2, 0, 1>(v0, v1, v2),
+            (1, _) => self.intersect_axes::<0, 2, 1>(v0, v1, v2),
+            (_, 0) => self.intersect_axes::<0, 1, 2>(v0, v1, v2),
+            _ => self.intersect_axes::<1, 0, 2>(v0, v1, v2),
+        }
+    }
+
+    /// [`WatertightRay::intersect`] with the axes `KX`, `KY`, `KZ` (those of `self`).
+    #[inline(always)]
+    fn intersect_axes<const KX: usize, const KY: usize, const KZ: usize>(
+        &self,
+        v0: Vec3,
+        v1: Vec3,
+        v2: Vec3,
+    ) -> Option<(f32, f32, f32)> {
+        let (kx, ky, kz) = (KX, KY, KZ);
         let a = v0 - self.origin;
         let b = v1 - self.origin;
         let c = v2 - self.origin;
