@@ -30,8 +30,10 @@ pub enum AccelKind {
     Auto,
 }
 
-/// Up to this many primitives, brute force beats building anything.
-pub const AUTO_BRUTE_MAX: usize = 8;
+/// Up to this many primitives, brute force beats building anything: measured ahead
+/// of the BVH up to 2 primitives when nearly every ray hits, behind from 3 either way
+/// (`docs/accel.md`, `examples/auto_crossover.rs`).
+pub const AUTO_BRUTE_MAX: usize = 2;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
