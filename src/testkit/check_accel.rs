@@ -7,7 +7,6 @@ use crate::accel::{Accel, BruteForce, Primitives};
 use crate::reference::{is_primitive_hit, tie_tolerance};
 use crate::{Hit, Ray};
 use std::format;
-use std::vec::Vec;
 
 /// Checks the user's structure `A` over `prims` on `rays` ([`check_intersector_against_brute`]
 /// with its `intersect` and `occluded`).
