@@ -103,9 +103,10 @@ fn check(name: &str, m: &TriangleMesh, n_rays: usize) -> Vec<String> {
         // primitive (+ a constant); 16 leaves room for a new one's own rule.
         assert!(s.references >= n && s.refs_per_prim() <= 16.0 + 64.0 / n as f64, "{name}: {s:?}");
         assert!(s.depth <= 64, "{name}: {s:?}");
-        // Memory: nodes and references, a few hundred bytes per primitive at most
-        // (the 4-wide BVH's nodes are the largest, ~70).
-        assert!(s.bytes <= 512 * n + (1 << 16), "{name}: {s:?}");
+        // Memory: nodes and references, a few hundred bytes per primitive at most:
+        // ~90 per reference in the 4-wide BVH (its node share and a 40-byte leaf
+        // triangle), whose pre-splitting makes up to 8 references of a needle.
+        assert!(s.bytes <= 1024 * n + (1 << 16), "{name}: {s:?}");
         agree(m, &accel, &rays, &wants).unwrap();
         lines.push(format!(
             "{name}: {:>7}: build {:>8.1} ms, {:>7} nodes, depth {:>2}, max leaf {:>6}, {:>5.2} refs/prim, {:>9} bytes",

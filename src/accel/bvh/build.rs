@@ -88,14 +88,13 @@ pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
 
 /// The binary tree, flattened depth-first, and the primitive numbers in leaf order.
 pub(crate) fn build_binary(info: &PrimInfo, cfg: &BvhConfig) -> (Vec<Node>, Vec<u32>) {
-    let mut prims: Vec<PrimRef> = info
-        .bounded
-        .iter()
-        .map(|&i| {
-            let b = info.bounds[i as usize];
-            PrimRef { min: b.min.into(), max: b.max.into(), id: i }
-        })
-        .collect();
+    build_binary_refs(info.bounded.iter().map(|&i| (info.bounds[i as usize], i)), cfg)
+}
+
+/// [`build_binary`] over references `(box, primitive)`: several may name the same
+/// primitive, with boxes that together cover it (pre-split triangles).
+pub(crate) fn build_binary_refs(refs: impl Iterator<Item = (Aabb, u32)>, cfg: &BvhConfig) -> (Vec<Node>, Vec<u32>) {
+    let mut prims: Vec<PrimRef> = refs.map(|(b, id)| PrimRef { min: b.min.into(), max: b.max.into(), id }).collect();
     let mut nodes = Vec::with_capacity(2 * prims.len() / cfg.max_leaf.max(1) + 1);
     if !prims.is_empty() {
         let (mut bounds, mut centers) = (Box3::EMPTY, Box3::EMPTY);

@@ -6,7 +6,7 @@
 mod build;
 mod traverse;
 
-pub(crate) use build::build_binary;
+pub(crate) use build::build_binary_refs;
 
 use super::prim_info::PrimInfo;
 use super::stats::timed;
@@ -35,11 +35,21 @@ pub struct BvhConfig {
     pub traversal_cost: f32,
     /// Nodes this deep become leaves whatever their size (and bound the stack).
     pub max_depth: usize,
+    /// Triangle pre-splitting (4-wide BVH over meshes only): at most this fraction
+    /// of extra references, given to the triangles whose boxes most exceed their
+    /// area (`wide_bvh/presplit.rs`); 0 turns it off.
+    pub split_budget: f32,
 }
 
 impl Default for BvhConfig {
     fn default() -> Self {
-        BvhConfig { builder: SahBuilder::Binned(16), max_leaf: 4, traversal_cost: 1.0, max_depth: MAX_DEPTH }
+        BvhConfig {
+            builder: SahBuilder::Binned(16),
+            max_leaf: 4,
+            traversal_cost: 1.0,
+            max_depth: MAX_DEPTH,
+            split_budget: 7.0,
+        }
     }
 }
 

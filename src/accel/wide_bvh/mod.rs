@@ -11,9 +11,10 @@
 //! [`Bvh`]: super::Bvh
 
 mod collapse;
+mod presplit;
 mod traverse;
 
-use super::bvh::{BvhConfig, build_binary};
+use super::bvh::{BvhConfig, build_binary_refs};
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};
@@ -63,7 +64,8 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
         let (mut bvh, secs) = timed(|| match prims.triangles() {
             Some(mesh) => {
                 let info = PrimInfo::new(mesh);
-                let (binary, order) = build_binary(&info, config);
+                let refs = presplit::presplit(mesh, &info.bounded, &info.bounds, config.split_budget);
+                let (binary, order) = build_binary_refs(refs.into_iter(), config);
                 collapse::collapse(mesh, &binary, &order)
             }
             None => WideBvh { nodes: Vec::new(), tris: Vec::new(), root_leaf: None, stats: AccelStats::default() },

@@ -1,0 +1,151 @@
+//! Triangle pre-splitting for the 4-wide BVH: before the SAH build, the triangles
+//! whose boxes are much larger than the triangles themselves (long diagonal
+//! slivers, whose box fills space that no ray can hit them in) are cut into pieces,
+//! each piece a reference to the same triangle with the box of the part of it inside
+//! one half of its box (Ernst & Greiner, "Early Split Clipping for Bounding Volume
+//! Hierarchies", RT 2007; the budget and priority of Karras & Aila, "Fast Parallel
+//! Construction of High-Quality Bounding Volume Hierarchies", HPG 2013).
+//!
+//! The budget: a triangle whose box's area is r times the least any box around it
+//! can have (twice the triangle's area) asks for r/16 pieces (at most 64; none for
+//! r ≤ 16, which leaves well-shaped meshes alone), and when all ask for more than
+//! `budget`·N extra references, every request is scaled down alike. A triangle with k pieces is cut recursively at the
+//! middle of its box's longest axis, the pieces divided between the halves. Every
+//! piece's box comes from [`clip_triangle`], which holds the exact part of the
+//! triangle (rounded outwards), so the pieces' boxes cover the triangle and a ray
+//! that hits it enters at least one of them: the watertight test sees the whole
+//! triangle in every leaf it is in, and a triangle found twice gives the same t.
+
+use crate::accel::clip::clip_triangle;
+use crate::{Aabb, TriangleMesh};
+use alloc::vec::Vec;
+
+/// A triangle splits only if its box's area exceeds this many times the least a
+/// box around it can have (twice its area); one piece per this much excess.
+const MIN_EXCESS_RATIO: f64 = 16.0;
+
+/// Most pieces per triangle.
+const MAX_PIECES: u32 = 64;
+
+/// The references to build over: `(box, triangle)` for each piece of each
+/// triangle in `bounded` (their boxes `bounds`), with at most `budget`·N extra ones.
+pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], budget: f32) -> Vec<(Aabb, u32)> {
+    let n = bounded.len();
+    let extra = if budget.is_finite() && budget > 0.0 { (budget as f64 * n as f64) as usize } else { 0 };
+    // Pieces wanted: one per PIECE_RATIO of box area over the ideal (cutting a
+    // needle in k pieces divides its boxes' total area by about k), at most
+    // MAX_PIECES; none below MIN_EXCESS_RATIO.
+    let wanted: Vec<u32> = bounded
+        .iter()
+        .map(|&i| {
+            let [a, b, c] = mesh.triangle(i as usize).map(|v| v.as_dvec3());
+            let ideal = (b - a).cross(c - a).length(); // twice the area = the flat box's area
+            let ratio = bounds[i as usize].surface_area() as f64 / ideal;
+            if extra > 0 && ratio > MIN_EXCESS_RATIO {
+                (ratio / MIN_EXCESS_RATIO).min(MAX_PIECES as f64) as u32
+            } else {
+                1
+            }
+        })
+        .collect();
+    // Over budget: every triangle's extra pieces scaled down alike.
+    let asked: u64 = wanted.iter().map(|&k| (k - 1) as u64).sum();
+    let scale = if asked > extra as u64 { extra as f64 / asked as f64 } else { 1.0 };
+    let mut refs = Vec::with_capacity(n + extra.min(asked as usize));
+    for (&i, &k) in bounded.iter().zip(&wanted) {
+        let b = bounds[i as usize];
+        let pieces = 1 + ((k - 1) as f64 * scale) as u32;
+        if pieces == 1 {
+            refs.push((b, i));
+        } else {
+            split(mesh.triangle(i as usize), b, i, pieces, &mut refs);
+        }
+    }
+    refs
+}
+
+/// Pushes `pieces` references of triangle `id` (the part inside `b`), cutting `b`
+/// in half along its longest axis.
+fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aabb, u32)>) {
+    if b.is_empty() {
+        return;
+    }
+    if pieces <= 1 {
+        out.push((b, id));
+        return;
+    }
+    let e = b.extent();
+    let axis = if e.x >= e.y && e.x >= e.z {
+        0
+    } else if e.y >= e.z {
+        1
+    } else {
+        2
+    };
+    let mid = 0.5 * (b.min[axis] + b.max[axis]);
+    if !(mid > b.min[axis] && mid < b.max[axis]) {
+        out.push((b, id)); // too thin to halve in f32
+        return;
+    }
+    let (mut lo, mut hi) = (b, b);
+    lo.max[axis] = mid;
+    hi.min[axis] = mid;
+    let (l, r) = (clip_triangle(tri, &lo), clip_triangle(tri, &hi));
+    match (l.is_empty(), r.is_empty()) {
+        (true, true) => out.push((b, id)), // cannot happen for a box of the triangle; keep it whole
+        (false, true) => split(tri, l, id, pieces, out),
+        (true, false) => split(tri, r, id, pieces, out),
+        (false, false) => {
+            split(tri, l, id, pieces / 2, out);
+            split(tri, r, id, pieces - pieces / 2, out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::prim_info::PrimInfo;
+    use glam::Vec3;
+
+    /// A diagonal sliver is cut into pieces whose boxes cover it, are smaller in
+    /// total area, and stay inside its box; a well-shaped triangle is left whole.
+    #[test]
+    fn slivers_split_and_compact_triangles_do_not() {
+        let mesh = TriangleMesh::new(
+            alloc::vec![
+                Vec3::ZERO,
+                Vec3::new(100.0, 100.0, 100.0),
+                Vec3::new(100.0, 100.5, 100.0),
+                Vec3::new(0.0, 0.0, 50.0),
+                Vec3::new(1.0, 0.0, 50.0),
+                Vec3::new(0.0, 1.0, 50.0),
+            ],
+            alloc::vec![[0, 1, 2], [3, 4, 5]],
+        )
+        .unwrap();
+        let info = PrimInfo::new(&mesh);
+        let refs = presplit(&mesh, &info.bounded, &info.bounds, 4.0);
+        let sliver: Vec<_> = refs.iter().filter(|r| r.1 == 0).collect();
+        let compact: Vec<_> = refs.iter().filter(|r| r.1 == 1).collect();
+        assert_eq!(compact.len(), 1);
+        assert!(sliver.len() >= 4, "{}", sliver.len());
+        let whole = info.bounds[0];
+        let area: f32 = sliver.iter().map(|r| r.0.surface_area()).sum();
+        assert!(area < 0.5 * whole.surface_area(), "{area} vs {}", whole.surface_area());
+        for r in &sliver {
+            assert!(whole.contains(r.0.min) && whole.contains(r.0.max));
+        }
+        // Every point of the sliver lies in some piece.
+        let [a, b, c] = mesh.triangle(0);
+        for i in 0..=40 {
+            for j in 0..=(40 - i) {
+                let (u, v) = (i as f32 / 40.0, j as f32 / 40.0);
+                let p = a * (1.0 - u - v) + b * u + c * v;
+                assert!(sliver.iter().any(|r| r.0.contains(p)), "{p} is in no piece");
+            }
+        }
+        // No budget, no split.
+        assert_eq!(presplit(&mesh, &info.bounded, &info.bounds, 0.0).len(), 2);
+    }
+}
