@@ -1,10 +1,10 @@
 //! Where a secondary ray starts: the hit point moved off the surface by a
 //! conservative bound of its own rounding (the kernel's
-//! [`offset_origin`](crate::render::offset::offset_origin), pbrt-v4's
+//! [`offset_ray_origin`](crate::offset_ray_origin), pbrt-v4's
 //! `OffsetRayOrigin`) with the triangle's own point bound, or — the weakened form a suite must catch —
 //! by a fixed epsilon.
 
-use crate::render::offset::offset_origin;
+use crate::offset_ray_origin;
 use glam::Vec3;
 
 /// f32 unit roundoff 2⁻²⁴.
@@ -14,7 +14,7 @@ const U: f32 = 1.0 / (1u32 << 24) as f32;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SpawnOffset {
     /// By the hit point's rounding bound along the normal, rounded away
-    /// ([`crate::render::offset::offset_origin`]).
+    /// ([`crate::offset_ray_origin`]).
     Conservative,
     /// By a fixed distance along the normal, whatever the coordinates' magnitude
     /// (the textbook "1e-4" shadow-acne fix): lost in rounding once the ulp of the
@@ -38,7 +38,9 @@ impl SpawnOffset {
     /// `error`).
     pub fn origin(self, p: Vec3, error: Vec3, n: Vec3, dir: Vec3) -> Vec3 {
         match self {
-            SpawnOffset::Conservative => offset_origin(p, error, n, dir),
+            // The per-component bound's extent along n, |n|·error, which
+            // offset_ray_origin doubles (for the normal's own rounding).
+            SpawnOffset::Conservative => offset_ray_origin(p, n.abs().dot(error), n, dir),
             SpawnOffset::FixedEpsilon(eps) => p + n * eps * dir.dot(n).signum(),
         }
     }
@@ -54,7 +56,7 @@ mod tests {
         let b = [0.2, 0.3, 0.5];
         let p = v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
         let err = barycentric_point_error(v, b);
-        let o = offset_origin(p, err, Vec3::X, Vec3::X);
+        let o = SpawnOffset::Conservative.origin(p, err, Vec3::X, Vec3::X);
         assert!(o.x - p.x >= err.x, "{o:?} vs {p:?}, err {err:?}");
         // At 1e5 the f32 spacing is 2^-7 ≈ 0.0078: an offset of 1e-4 is rounded away.
         assert_eq!(SpawnOffset::FixedEpsilon(1e-4).origin(p, err, Vec3::X, Vec3::X), p);
