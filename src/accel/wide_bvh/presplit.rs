@@ -11,12 +11,11 @@
 //! r ≤ 16, which leaves well-shaped meshes alone), and when all ask for more than
 //! `budget`·N extra references, every request is scaled down alike. A triangle with k pieces is cut recursively at the
 //! middle of its box's longest axis, the pieces divided between the halves. Every
-//! piece's box comes from [`clip_triangle`], which holds the exact part of the
-//! triangle (rounded outwards), so the pieces' boxes cover the triangle and a ray
+//! piece's box holds the exact part of the triangle in its half (`slab_clip`,
+//! rounded outwards), so the pieces' boxes cover the triangle and a ray
 //! that hits it enters at least one of them: the watertight test sees the whole
 //! triangle in every leaf it is in, and a triangle found twice gives the same t.
 
-use crate::accel::clip::clip_triangle;
 use crate::{Aabb, TriangleMesh};
 use alloc::vec::Vec;
 
@@ -90,7 +89,10 @@ fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aab
     let (mut lo, mut hi) = (b, b);
     lo.max[axis] = mid;
     hi.min[axis] = mid;
-    let (l, r) = (clip_triangle(tri, &lo), clip_triangle(tri, &hi));
+    let (l, r) = (
+        slab_clip(tri, axis, b.min[axis], mid).intersection(lo),
+        slab_clip(tri, axis, mid, b.max[axis]).intersection(hi),
+    );
     match (l.is_empty(), r.is_empty()) {
         (true, true) => out.push((b, id)), // cannot happen for a box of the triangle; keep it whole
         (false, true) => split(tri, l, id, pieces, out),
@@ -100,6 +102,57 @@ fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aab
             split(tri, r, id, pieces - pieces / 2, out);
         }
     }
+}
+
+/// The box of the part of `tri` between the planes x_axis = `lo` and `hi`, rounded
+/// outwards: the vertices inside the slab and the edges' crossings of its two
+/// planes, each computed in one step from the f32 vertices in f64 (no clip
+/// feeds another, so no error accumulates; cf. `clip.rs`), with 8 f64 ulps of the
+/// coordinates' scale for the crossing's rounding. A superset of the exact part's
+/// box; intersected with the parent piece by the caller, it is what the exact
+/// `clip_triangle` gives along this axis at a fraction of its cost (measured
+/// 17× the build's instructions on `thin_triangles` with exact clipping).
+fn slab_clip(tri: [glam::Vec3; 3], axis: usize, lo: f32, hi: f32) -> Aabb {
+    let v = tri.map(|p| p.as_dvec3());
+    let (lo, hi) = (lo as f64, hi as f64);
+    let m = v.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max);
+    let tol = 8.0 * f64::EPSILON * m;
+    let (mut min, mut max) = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
+    let mut add = |x: glam::DVec3, t: f64| {
+        min = min.min(x - glam::DVec3::splat(t));
+        max = max.max(x + glam::DVec3::splat(t));
+    };
+    for p in v {
+        if lo <= p[axis] && p[axis] <= hi {
+            add(p, 0.0);
+        }
+    }
+    for i in 0..3 {
+        let (p, q) = (v[i], v[(i + 1) % 3]);
+        if p[axis] == q[axis] {
+            continue;
+        }
+        for bound in [lo, hi] {
+            if p[axis].min(q[axis]) < bound && bound < p[axis].max(q[axis]) {
+                let s = (bound - p[axis]) / (q[axis] - p[axis]);
+                let mut x = p + (q - p) * s;
+                x[axis] = bound;
+                add(x, tol);
+            }
+        }
+    }
+    if !min.cmple(max).all() {
+        return Aabb::EMPTY;
+    }
+    let down = |x: f64| {
+        let f = x as f32;
+        if f as f64 > x { f.next_down() } else { f }
+    };
+    let up = |x: f64| {
+        let f = x as f32;
+        if (f as f64) < x { f.next_up() } else { f }
+    };
+    Aabb { min: min.to_array().map(down).into(), max: max.to_array().map(up).into() }
 }
 
 #[cfg(test)]
