@@ -64,13 +64,22 @@ fn choose_layout(info: &PrimInfo, cfg: &GridConfig) -> Layout {
     let per = if cfg.max_refs_per_prim >= 1.0 { cfg.max_refs_per_prim as f64 } else { 1.0 };
     let budget = ((per * n as f64) as u64).saturating_add(EXTRA_CELLS);
     let mut target = if cfg.density > 0.0 { cfg.density as f64 * n as f64 } else { 1.0 };
+    let mut last_cells = u64::MAX;
     loop {
         let res = resolution(&info.scene, n, target, cfg);
         let layout = Layout::new(info.scene, res);
         if res == [1; 3] || box_refs(info, &layout, budget) <= budget {
             return layout;
         }
-        target = (res.iter().map(|&r| r as f64).product::<f64>() * 0.5).max(1.0);
+        // Halving the target no longer shrinks the grid (a resolution floor on some
+        // axis): one cell, which is always within the budget. Without this the loop
+        // never ended (found hung in accel_differential's instanced scenes).
+        let cells: u64 = res.iter().map(|&r| r as u64).product();
+        if cells >= last_cells {
+            return Layout::new(info.scene, [1; 3]);
+        }
+        last_cells = cells;
+        target = (cells as f64 * 0.5).max(1.0);
     }
 }
 
