@@ -91,13 +91,13 @@ impl Acc {
 }
 
 /// The largest f32 ≤ x.
-fn down(x: f64) -> f32 {
+pub(crate) fn down(x: f64) -> f32 {
     let f = x as f32;
     if f as f64 > x { f.next_down() } else { f }
 }
 
 /// The smallest f32 ≥ x.
-fn up(x: f64) -> f32 {
+pub(crate) fn up(x: f64) -> f32 {
     let f = x as f32;
     if (f as f64) < x { f.next_up() } else { f }
 }

@@ -16,6 +16,7 @@
 //! that hits it enters at least one of them: the watertight test sees the whole
 //! triangle in every leaf it is in, and a triangle found twice gives the same t.
 
+use crate::accel::clip::{down, up};
 use crate::{Aabb, TriangleMesh};
 use alloc::vec::Vec;
 
@@ -144,14 +145,6 @@ fn slab_clip(tri: [glam::Vec3; 3], axis: usize, lo: f32, hi: f32) -> Aabb {
     if !min.cmple(max).all() {
         return Aabb::EMPTY;
     }
-    let down = |x: f64| {
-        let f = x as f32;
-        if f as f64 > x { f.next_down() } else { f }
-    };
-    let up = |x: f64| {
-        let f = x as f32;
-        if (f as f64) < x { f.next_up() } else { f }
-    };
     Aabb { min: min.to_array().map(down).into(), max: max.to_array().map(up).into() }
 }
 
