@@ -94,8 +94,9 @@ fn check_bound(torus: &Torus, ray: &Ray, hit: Option<f32>, what: &str) {
         return;
     }
     let (t_in, t_out) = ((-h - disc.sqrt()) / a, (-h + disc.sqrt()) / a);
-    // A crossing beyond f32::MAX cannot be reported as an f32 t: unscored.
-    let (t0, t1) = (t_in.max(ray.t_min as f64), t_out.min(ray.t_max as f64).min(f32::MAX as f64));
+    // A crossing beyond ±f32::MAX cannot be reported as an f32 t: unscored.
+    let big_t = f32::MAX as f64;
+    let (t0, t1) = (t_in.max(ray.t_min as f64).max(-big_t), t_out.min(ray.t_max as f64).min(big_t));
     if t0.partial_cmp(&t1) != Some(core::cmp::Ordering::Less) || !t0.is_finite() || phi(torus, o, d, t0) <= bound(t0) {
         return;
     }
