@@ -81,7 +81,9 @@ fn check_bound(torus: &Torus, ray: &Ray, hit: Option<f32>, what: &str) {
     let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
     let (big, small) = (torus.major() as f64, torus.minor() as f64);
     let e = U * (big + small);
-    let bound = |t: f64| MARGIN * e + U * t.abs() * d.length();
+    // t itself is an f32: rounded by u·|t|, or by half the subnormal spacing
+    // 2⁻¹⁵⁰ when it is that small (a huge direction: t ≈ 10⁻⁴² was seen).
+    let bound = |t: f64| MARGIN * e + (U * t.abs() + f64::from(f32::from_bits(1)) / 2.0) * d.length();
     if let Some(t) = hit {
         let t = t as f64;
         let off = phi(torus, o, d, t);
