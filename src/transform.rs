@@ -116,14 +116,14 @@ impl Transform {
     /// Object-space normal to world space by the inverse transpose, renormalised.
     #[inline]
     pub fn normal(&self, n: Vec3) -> Vec3 {
-        (self.normal_matrix * n).try_normalize().unwrap_or(n)
+        renormalised(self.normal_matrix, n)
     }
 
     /// World-space normal back to object space (by the transpose of the forward
     /// linear part), renormalised.
     #[inline]
     pub fn normal_to_object(&self, n: Vec3) -> Vec3 {
-        (Mat3::from(self.fwd.matrix3).transpose() * n).try_normalize().unwrap_or(n)
+        renormalised(Mat3::from(self.fwd.matrix3).transpose(), n)
     }
 
     /// A world-space ray in object space: same `t` interval, direction *not*
@@ -158,4 +158,13 @@ impl Transform {
 
 fn daffine(m: &Affine3A) -> DAffine3 {
     DAffine3::from_mat3_translation(Mat3::from(m.matrix3).as_dmat3(), Vec3::from(m.translation).as_dvec3())
+}
+
+/// m·n normalised, computed in f64: products of f32 values neither overflow nor
+/// underflow there, so the result is unit within 2u whatever the matrix's scale
+/// (in f32 a matrix with entries of 10³⁸ and 10⁻⁴² gave a "unit" normal 21u short,
+/// found by the `torus` fuzz target). `n` itself if m·n is zero or not finite.
+#[inline]
+fn renormalised(m: Mat3, n: Vec3) -> Vec3 {
+    (m.as_dmat3() * n.as_dvec3()).try_normalize().map_or(n, |v| v.as_vec3())
 }

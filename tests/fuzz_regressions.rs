@@ -185,3 +185,32 @@ fn grid_walk_from_an_infinite_entry() {
     // The first crossing on the whole line: the wall x = 1, at t = −5·10³¹.
     assert!((hit.t as f64 + 5e31).abs() <= 1e26, "{hit:?}");
 }
+
+/// `torus` fuzz target: an instance whose matrix mixes entries of 10³⁸ and
+/// 10⁻⁴² brought a unit normal back 21u short of unit length (the inverse
+/// transpose's product and its length were formed in f32). Normals are now
+/// transformed and renormalised in f64: unit within 2u for any finite matrix.
+#[test]
+fn normals_stay_unit_under_extreme_matrices() {
+    let rows = [
+        0.0,
+        -3.4028234663852886e38,
+        0.0,
+        -2.4410619248538313e-42,
+        -154956061474816.0,
+        -3.1184083582047606e-7,
+        6.295897794000671e-38,
+        0.0,
+        8.532715127281235e19,
+        1.3833007656005591e-11,
+        -5.206349556614146e25,
+        610644558610432.0,
+    ];
+    let t = lancer::Transform::from_rows(rows).expect("invertible");
+    for n in [Vec3::X, Vec3::Y, Vec3::Z, Vec3::new(0.6, 0.0, -0.8), Vec3::new(0.0, 1.0, -1.8e-6).normalize()] {
+        for m in [t.normal(n), t.normal_to_object(n)] {
+            let len = m.as_dvec3().length();
+            assert!((len - 1.0).abs() <= 2.0 * f64::from(f32::EPSILON), "|{m}| = {len} for {n}");
+        }
+    }
+}
