@@ -6,7 +6,7 @@ use lancer::accel::{Accel, AccelKind, AnyAccel, BruteForce};
 use lancer::glam::Vec3;
 use lancer::numeric::{polynomial_roots, polynomial_roots_in};
 use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
-use lancer::{Aabb, Cylinder, Hit, Plane, Ray, Shape, TriangleMesh};
+use lancer::{Aabb, Cylinder, Hit, Hyperboloid, Paraboloid, Plane, Quadric, Ray, Shape, Sheets, TriangleMesh};
 
 /// `shapes`: a needle cylinder (radius 2.5·10⁻¹⁰, height 19) and a ray passing
 /// 5.7·10⁻⁵ from its axis, 9 units from its middle: the origin used to be moved
@@ -213,4 +213,121 @@ fn normals_stay_unit_under_extreme_matrices() {
             assert!((len - 1.0).abs() <= 2.0 * f64::from(f32::EPSILON), "|{m}| = {len} for {n}");
         }
     }
+}
+
+/// How far `ray`'s hit point (o + t·d in f64) lies outside `shape.bounds()`, in
+/// units of u·(|o| + |t·d| + the box's magnitude): the `shapes` target's measure
+/// (it fails above 4).
+fn box_excess(shape: &dyn Shape, ray: &Ray, t: f32) -> f64 {
+    let b = shape.bounds();
+    let (o, td) = (ray.origin.as_dvec3(), ray.dir.as_dvec3() * t as f64);
+    let p = o + td;
+    let mag = o.abs().max_element() + td.abs().max_element() + b.max_abs() as f64;
+    let out = (b.min.as_dvec3() - p).max(p - b.max.as_dvec3()).max_element().max(0.0);
+    out / (mag * f32::EPSILON as f64 / 2.0)
+}
+
+/// `shapes`: the axial kernel (hyperboloids, paraboloid, cone, cylinder) rounded
+/// its parameters in the scaled frame to f32, and a needle shape's (a/c)² and
+/// γ·s² underflowed to 0: the two-sheet hyperboloid a = 3.5·10⁻³⁰, c = 3.5·10¹²
+/// (its range inside the gap between the sheets: no surface at all) became a
+/// zero-radius cylinder, and the one-sheet ring of waist 1.2·10⁻³⁸, c = 0.69 got
+/// zero-radius bounds and reported a hit inside its waist. The parameters are
+/// now f64 (and the kernel's arithmetic): the empty one is refused, the ring
+/// keeps its radius, misses the fuzz ray and is hit where it is.
+#[test]
+fn needle_hyperboloids_keep_their_parameters() {
+    assert!(
+        Hyperboloid::new(Sheets::Two, 3.520966e-30, 3451172000000.0, -3.0891978e-30, 6.5957225e-30, true).is_none()
+    );
+    let a = 1.1754944e-38f32;
+    let ring = Hyperboloid::new(Sheets::One, a, 0.69285095, -0.0, a, false).unwrap();
+    let b = ring.bounds();
+    assert!(b.max.x >= a && b.min.z <= -a, "{b:?}");
+    let ray = Ray::with_interval(
+        Vec3::new(0.0, 6.504542e-39, 6.2707e-40),
+        Vec3::splat(-6.706823e-22),
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+    );
+    assert!(ring.intersect(&ray).is_none(), "{:?}", ring.intersect(&ray));
+    assert!(!ring.occluded(&ray));
+    let ray = Ray::new(Vec3::new(8.0 * a, 0.5 * a, 0.0), -Vec3::X);
+    let hit = ring.intersect(&ray).expect("the ring from outside");
+    assert!(rel(hit.t, 7.0 * a as f64) <= 1e-6, "{hit:?}");
+}
+
+/// `shapes`: a paraboloid of rim radius 4.5·10⁻²⁶ and depth 1.2·10⁻³⁸ (y extent
+/// 10⁻¹³ of its radius) accepted side hits whose y was within 2u of the shifted
+/// origin's |y| (≈ 10⁻³ in the scaled frame, the whole range 4.5·10⁻¹³): for
+/// rays passing above the rim it reported the unclipped bowl's crossing, 100
+/// radii away (ρ² = β·y magnifies a y error by β/2ρ ≈ 10¹²). In f64 the band is
+/// 8u₆₄, and hit points must also lie in the bounds.
+#[test]
+fn flat_paraboloid_rejects_hits_above_its_rim() {
+    let bowl = Paraboloid::new(4.454834e-26, 1.1754944e-38, false).unwrap();
+    for ray in [
+        Ray::new(Vec3::new(5.0389922e-24, 5.877472e-39, 0.0), Vec3::new(-7.310725e-26, 4.138464e-29, 4.5268592e-29)),
+        Ray::new(Vec3::new(0.0, 2.5135765e-29, 6.4347557e-27), Vec3::new(-4.053896e-28, -2.5135766e-32, -6.434756e-30)),
+    ] {
+        assert!(bowl.intersect(&ray).is_none(), "{:?}", bowl.intersect(&ray));
+        assert!(!bowl.occluded(&ray));
+    }
+    // Straight down at half the rim radius: the bowl at y = h/4.
+    let (r, h) = (4.454834e-26f32, 1.1754944e-38f32);
+    let ray = Ray::new(Vec3::new(0.5 * r, h, 0.0), -Vec3::Y);
+    let hit = bowl.intersect(&ray).expect("inside the rim");
+    assert!(rel(hit.t, 0.75 * h as f64) <= 1e-6, "{hit:?}");
+}
+
+/// `shapes`: a two-sheet hyperboloid whose range ends exactly at the upper
+/// vertex (a = c = y_max = 39.27521): the f32-rounded γ made ρ²(y_max) < 0, so
+/// the bounds left out the upper sheet's one point, and a ray down the axis
+/// (direction 6·10⁻²⁷, t ≈ 10³⁰) was reported there, 78 units outside them. In
+/// f64 ρ²(y_max) = 0 exactly; and where the rounding does put an end just off
+/// the surface (a ≠ c: (a/c)²·c² − a² = −4·10⁻¹⁶), the side's rim band would
+/// still accept the vertex, so hit points must also lie in the bounds.
+#[test]
+fn two_sheet_vertex_at_the_end_of_the_range() {
+    let c = 39.27521f32;
+    let h = Hyperboloid::new(Sheets::Two, c, c, -39.29847, c, false).unwrap();
+    let ray = Ray::new(Vec3::new(0.0, 5742.721, 0.0), Vec3::new(-1.489991e-39, -5.782008e-27, 0.0));
+    if let Some(hit) = h.intersect(&ray) {
+        assert!(box_excess(&h, &ray, hit.t) <= 4.0, "{hit:?} outside {:?}", h.bounds());
+    }
+    let (a, c) = (1.4773894548416138f32, 1.6830850839614868f32);
+    let h = Hyperboloid::new(Sheets::Two, a, c, -1.5 * c, c, false).unwrap();
+    let ray = Ray::new(Vec3::new(0.0, 3.0 * c, 0.0), -Vec3::Y);
+    let hit = h.intersect(&ray).expect("the lower sheet");
+    assert!(box_excess(&h, &ray, hit.t) <= 4.0, "{hit:?} outside {:?}", h.bounds());
+    assert!(rel(hit.t, 4.0 * c as f64) <= 1e-6, "{hit:?}");
+}
+
+/// `shapes`: a general quadric (an ellipsoid of size ~1 and 10⁻⁸ along z)
+/// clipped to a box 3·10²⁵ long: the scale followed the box, and in f32 its
+/// coefficients b/s and k spanned more than f32's range (b underflowed to a
+/// subnormal, k to 0), so its bounds reached z = 2·10²¹ and a ray along the
+/// clip segment from the quadric's one point on it (the origin, F = C·z² there)
+/// was reported hit at t = 4.7·10³⁰. The coefficients are now f64.
+#[test]
+fn quadric_clipped_to_a_huge_box() {
+    let k = [
+        3.056640625,
+        3.068359375,
+        1.0288085633440154e17,
+        0.0,
+        4.23291015625,
+        -1.396728515625,
+        -3.667724609375,
+        0.030517578125,
+        0.0,
+        0.0,
+    ];
+    let clip = Aabb::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 3.2599792e25));
+    let q = Quadric::new(k, Some(clip)).unwrap();
+    let ray = Ray::new(Vec3::ZERO, Vec3::new(-0.0, 0.0, 1.1529215e-9));
+    assert!(q.intersect(&ray).is_none(), "{:?}", q.intersect(&ray));
+    assert!(!q.occluded(&ray));
+    // The ellipsoid's z half-extent is ~10⁻⁸: so are the bounds.
+    assert!(q.bounds().max.z < 1e-6, "{:?}", q.bounds());
 }

@@ -4,34 +4,57 @@
 //! F(p) = x² + z² − (α·y² + β·y + γ),  y_min ≤ y ≤ y_max,
 //!
 //! with optional flat caps at y_min and y_max. Rays are intersected in a scaled
-//! frame q = s·p (s a power of two bringing the shape's size near 1: exact, and
-//! it keeps every square in range at any scale), with the ray origin moved first
-//! to the point of the ray closest to the shape's centre, so that the
-//! coefficients of the quadratic in t are formed from a point near the shape
-//! (no cancellation of |o|² terms for distant origins).
+//! frame q = s·p (s a power of two bringing the shape's size near 1: exact),
+//! with the ray origin moved first to the point of the ray closest to the
+//! shape's centre, so that the coefficients of the quadratic in t are formed
+//! from a point near the shape (no cancellation of |o|² terms for distant
+//! origins). All of it is evaluated in f64 from the f32 inputs and the f64
+//! parameters (α, β, γ are never rounded to f32: for a needle or a flat shape,
+//! (a/c)² and γ·s² leave the f32 range — a two-sheet hyperboloid of a = 3.5e-30,
+//! c = 3.5e12 became the zero-radius cylinder α = γ = 0 and reported hits where
+//! there was no surface; found by the `shapes` fuzz target), and t is rounded
+//! to f32 once at the end. The direction is scaled to a largest component in
+//! [1, 2) (exact), so every product the kernel forms stays far inside f64's
+//! range for any f32 input (origins up to 2⁻¹²⁶·f32::MAX from a shape of size
+//! 2⁻¹²⁶ are 2²⁵⁴ in q: their squares are 2⁵⁰⁸).
 //!
 //! # Error bound
 //!
-//! Moving the origin rounds it by ≤ u·|o − c| per coordinate (c the centre);
-//! the coefficients then carry a few roundings of terms of the size of the shape,
-//! the discriminant is Kahan's difference of products (≤ 1.5 ulp) and the roots
-//! the q-form. So the exact point o + t·d at the returned t lies within
-//! 8u·(|o − c| + L) of the surface (L = the shape's size), measured as
-//! |F(p)| / |∇F(p)| in f64 by `tests/quadrics.rs` (which prints the measured
-//! maximum), and a ray whose exact line passes at least 4u·(|o − c| + L) inside
-//! the surface (away from tangency) is never missed.
+//! Moving the origin rounds it by ≤ u₆₄·|o − c| per coordinate (c the centre,
+//! u₆₄ = 2⁻⁵³), the coefficients carry a few roundings of u₆₄, the discriminant
+//! h² − a·c cancels only near tangency, and the roots are the q-form. So the
+//! returned t is the f64 root (a few u₆₄ relative, times the root's
+//! conditioning near tangency) rounded once to f32: the exact point o + t·d at
+//! the returned t lies within about u·|t·d| ≤ u·(|o − c| + L) of the surface
+//! (L = the shape's size, u = 2⁻²⁴). `tests/quadrics.rs` asserts 8u·(|o − c| +
+//! L) (the bound of the former f32 kernel), measured as |F(p)| / |∇F(p)| in
+//! f64, and prints the measured maximum; a ray whose exact line passes at
+//! least 4u·(|o − c| + L) inside the surface (away from tangency) is never
+//! missed (in f64 the kernel resolves about 16u₆₄·(|o − c| + L)).
 //!
-//! # Rims
+//! # Rims and the box
 //!
-//! The side accepts y within a few ulps beyond [y_min, y_max] and the caps ρ
-//! within a few ulps beyond their radius, so that a ray through a rim of a
+//! The side accepts y within 8u₆₄ of its magnitude beyond [y_min, y_max] and the
+//! caps ρ² within 8u₆₄ beyond their radius, so that a ray through a rim of a
 //! capped shape hits the side or a cap (possibly both: the nearer wins), never
-//! neither: closed capped shapes do not leak at their rims.
+//! neither: closed capped shapes do not leak at their rims. Every hit point
+//! must also lie in `bounds()` (within the same 8u₆₄ of its magnitude): for a
+//! flat shape (a paraboloid of y extent 10⁻¹³ of its radius) a y band of any
+//! width relative to the ray's position is a wide band in ρ (the side
+//! ρ² = β·y magnifies it by β/2ρ), and rounding may put an end just off the
+//! surface (a two-sheet hyperboloid touching y_max at its vertex), which the
+//! y extent of the bounds then leaves out; the box check rejects those points
+//! rather than report a hit outside the bounds. The bounds are padded by 16u of
+//! their size and position, far wider than the f64 bands, so no hit that the
+//! side or a cap accepts near a rim is lost to it (but on the flat shapes).
 
 use super::bounding_sphere::BoundingSphere;
-use crate::numeric::{Real, gamma, solve_quadratic_half_b};
+use crate::numeric::Real;
 use crate::{Aabb, Ray};
 use glam::{DVec3, Vec3};
+
+/// f64 unit roundoff u₆₄ = 2⁻⁵³.
+const U64: f64 = f64::EPSILON / 2.0;
 
 /// Primitive ids of an axial quadric: the side, then the caps if it has them.
 pub(crate) const SIDE: u32 = 0;
@@ -45,23 +68,26 @@ pub(crate) const CAP_MAX: u32 = 2;
 pub(crate) struct Axial {
     /// s: q = s·p.
     s: f32,
-    /// F in q: qx² + qz² − (alpha·qy² + beta·qy + gamma).
-    alpha: f32,
-    beta: f32,
-    gamma: f32,
+    /// F in q: qx² + qz² − (alpha·qy² + beta·qy + gamma), in f64.
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
     /// The y range in q (±∞ allowed).
-    y_min: f32,
-    y_max: f32,
+    y_min: f64,
+    y_max: f64,
     caps: bool,
     /// ρ² of the caps in q (at y_min, y_max).
-    cap_r2: [f32; 2],
+    cap_r2: [f64; 2],
     /// The point rays are shifted toward (the q box centre), and for a
     /// cylinder (ρ constant: F does not depend on y) the axis segment instead:
     /// x = z = 0, y in [axis_lo, axis_hi].
-    center: Vec3,
+    center: DVec3,
     cylinder: bool,
-    axis_lo: f32,
-    axis_hi: f32,
+    axis_lo: f64,
+    axis_hi: f64,
+    /// `bounds` in q: every hit point lies in it.
+    box_lo: DVec3,
+    box_hi: DVec3,
     /// Quick reject for finite shapes, in q.
     reject: Option<BoundingSphere>,
     /// Object-space bounds.
@@ -69,19 +95,38 @@ pub(crate) struct Axial {
 }
 
 /// A hit of the kernel: t, the primitive (SIDE, CAP_MIN, CAP_MAX), and the hit
-/// point in object space (rounded).
+/// point in q (f64).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AxialHit {
     pub t: f32,
     pub prim: u32,
-    pub p: Vec3,
+    pub q: DVec3,
+}
+
+/// The f32 at or below x.
+fn down(x: f64) -> f32 {
+    let y = x as f32;
+    if y as f64 > x { y.next_down() } else { y }
+}
+
+/// The f32 at or above x.
+fn up(x: f64) -> f32 {
+    let y = x as f32;
+    if (y as f64) < x { y.next_up() } else { y }
+}
+
+/// The f32 box at or around an f64 box (rounded outwards).
+fn outward(lo: DVec3, hi: DVec3) -> Aabb {
+    Aabb { min: Vec3::new(down(lo.x), down(lo.y), down(lo.z)), max: Vec3::new(up(hi.x), up(hi.y), up(hi.z)) }
 }
 
 impl Axial {
     /// F = x² + z² − (α·y² + β·y + γ) on [y_min, y_max] (object space, f64
     /// parameters), `size` the characteristic length for the scale. `None` if a
-    /// parameter is not finite (the bounds may be ±∞), the range is empty, or the
-    /// scaled parameters leave the f32 range. α ≥ 0 is assumed (every user has it).
+    /// parameter is not finite (the bounds may be ±∞), the range is empty, or
+    /// the surface is empty over it (ρ² < 0 at both finite ends: α ≥ 0 makes
+    /// ρ² convex, so it is negative in between too — a range in the gap of the
+    /// two-sheet hyperboloid). α ≥ 0 is assumed (every user has it).
     #[allow(clippy::too_many_arguments)]
     pub fn new(alpha: f64, beta: f64, gamma_: f64, y_min: f64, y_max: f64, caps: bool, size: f64) -> Option<Axial> {
         if !(alpha.is_finite() && beta.is_finite() && gamma_.is_finite() && size.is_finite() && size > 0.0) {
@@ -91,22 +136,27 @@ impl Axial {
             return None;
         }
         let s = (size as f32).max(f32::MIN_POSITIVE).pow2_recip() as f64;
-        let (a, b, g) = (alpha as f32, (beta * s) as f32, (gamma_ * s * s) as f32);
-        let (y0, y1) = ((y_min * s) as f32, (y_max * s) as f32);
-        if !(a.is_finite() && b.is_finite() && g.is_finite()) || y0.is_nan() || y1.is_nan() || !(y0 < y1) {
+        // In q: exact scalings by powers of two (f64 has the range for them).
+        let (a, b, g) = (alpha, beta * s, gamma_ * s * s);
+        let (y0, y1) = (y_min * s, y_max * s);
+        if !(b.is_finite() && g.is_finite()) || !(y0 < y1) {
             return None;
         }
-        let rho2 = |y: f32| {
-            let y = y as f64;
-            (a as f64 * y * y + b as f64 * y + g as f64).max(0.0)
-        };
-        let cap_r2 = [rho2(y0) as f32, rho2(y1) as f32];
+        let rho2 = |y: f64| (a * y * y + b * y + g).max(0.0);
+        let raw = |y: f64| a * y * y + b * y + g;
+        let constant = a == 0.0 && b == 0.0;
+        if constant && g < 0.0 {
+            return None;
+        }
+        if !constant && y0.is_finite() && y1.is_finite() && raw(y0) < 0.0 && raw(y1) < 0.0 {
+            return None;
+        }
+        let cap_r2 = [if y0.is_finite() { rho2(y0) } else { 0.0 }, if y1.is_finite() { rho2(y1) } else { 0.0 }];
         // The largest ρ² over the range: α ≥ 0, so at an end, or at the vertex
         // of ρ²(y) if it lies inside (never a maximum then). Infinite with an
         // infinite end unless ρ² is constant (the cylinder).
-        let constant = a == 0.0 && b == 0.0;
         let rho_max = if constant {
-            (g.max(0.0) as f64).sqrt()
+            g.max(0.0).sqrt()
         } else if y0.is_infinite() || y1.is_infinite() {
             f64::INFINITY
         } else {
@@ -115,37 +165,26 @@ impl Axial {
         let (ylo, yhi) = if y0.is_finite() && y1.is_finite() && !constant {
             // Where ρ² < 0 there is no surface (the gap of the two-sheet
             // hyperboloid, y < 0 of the paraboloid): tighten the y extent.
-            let (lo, hi) = tighten(a as f64, b as f64, g as f64, y0 as f64, y1 as f64);
-            (lo, hi)
+            tighten(a, b, g, y0, y1)
         } else {
-            (y0 as f64, y1 as f64)
+            (y0, y1)
         };
-        let q_box = Aabb {
-            min: DVec3::new(-rho_max, ylo, -rho_max).as_vec3(),
-            max: DVec3::new(rho_max, yhi, rho_max).as_vec3(),
-        };
-        let (axis_lo, axis_hi) = (q_box.min.y, q_box.max.y);
-        let center = if q_box.is_finite() { q_box.center() } else { Vec3::ZERO };
-        let reject = BoundingSphere::around(&q_box);
-        // Object-space bounds: the q box unscaled, padded by 16u of its size and
-        // position (the hit points' rounding, as the sphere's box).
-        let inv_s = (1.0 / s) as f32;
-        let mut bounds = Aabb { min: q_box.min * inv_s, max: q_box.max * inv_s };
-        if bounds.is_finite() {
-            let pad = (bounds.extent() + bounds.min.abs().max(bounds.max.abs())) * (16.0 * f32::EPSILON);
-            bounds = Aabb { min: bounds.min - pad, max: bounds.max + pad };
-        } else {
-            // Unbounded in some axis: pad the finite axes only.
-            for axis in 0..3 {
-                if bounds.min[axis].is_finite() && bounds.max[axis].is_finite() {
-                    let pad = (bounds.max[axis] - bounds.min[axis]
-                        + bounds.min[axis].abs().max(bounds.max[axis].abs()))
-                        * (16.0 * f32::EPSILON);
-                    bounds.min[axis] -= pad;
-                    bounds.max[axis] += pad;
-                }
+        let (q_lo, q_hi) = (DVec3::new(-rho_max, ylo, -rho_max), DVec3::new(rho_max, yhi, rho_max));
+        let (axis_lo, axis_hi) = (ylo, yhi);
+        let center = if q_lo.is_finite() && q_hi.is_finite() { (q_lo + q_hi) * 0.5 } else { DVec3::ZERO };
+        let reject = BoundingSphere::around(&outward(q_lo, q_hi));
+        // Object-space bounds: the q box unscaled (exact in f64), padded by 16u
+        // of its size and position (the hit points' rounding, as the sphere's
+        // box), rounded outwards; the finite axes only of an unbounded box.
+        let (mut lo, mut hi) = (q_lo / s, q_hi / s);
+        for axis in 0..3 {
+            if lo[axis].is_finite() && hi[axis].is_finite() {
+                let pad = (hi[axis] - lo[axis] + lo[axis].abs().max(hi[axis].abs())) * (16.0 * f32::EPSILON as f64);
+                lo[axis] -= pad;
+                hi[axis] += pad;
             }
         }
+        let bounds = outward(lo, hi);
         Some(Axial {
             s: s as f32,
             alpha: a,
@@ -159,6 +198,8 @@ impl Axial {
             cylinder: constant,
             axis_lo,
             axis_hi,
+            box_lo: bounds.min.as_dvec3() * s,
+            box_hi: bounds.max.as_dvec3() * s,
             reject,
             bounds,
         })
@@ -200,15 +241,15 @@ impl Axial {
     /// finite cylinder |p − c| is bounded by twice the box diagonal).
     pub fn spawn_error(&self, p: Vec3, prim: u32) -> Option<f32> {
         let s = self.s as f64;
-        let q = p * self.s;
+        let q = p.as_dvec3() * s;
         let dist_q = if prim == SIDE {
-            let g = self.gradient_q(q).as_dvec3().length();
-            2.0 * (self.value_q(q).abs() as f64 + self.value_error_q(q) as f64) / g
+            let g = self.gradient_q_f64(q).length();
+            2.0 * (self.value_q_f64(q).abs() + self.value_error_q_f64(q)) / g
         } else {
             let y = if prim == CAP_MIN { self.y_min } else { self.y_max };
-            (q.y as f64 - y as f64).abs()
+            (q.y - y).abs()
         };
-        let mut rel = q.as_dvec3() - self.center.as_dvec3();
+        let mut rel = q - self.center;
         let reach = match (&self.reject, self.cylinder) {
             // A finite cylinder shifts the origin to the ray's point nearest its
             // axis segment (`axis_shift`): inside the q box (D its diagonal) when
@@ -228,31 +269,46 @@ impl Axial {
         super::bound_f32((dist_q + band_q) / s)
     }
 
-    /// F in q at a q-space point, f32.
+    /// F in q at a q-space point: evaluated in f64, rounded once.
     #[inline]
     pub fn value_q(&self, q: Vec3) -> f32 {
+        self.value_q_f64(q.as_dvec3()) as f32
+    }
+
+    /// Its rounding bound: the final rounding to f32 (u·|F|) plus the f64
+    /// evaluation's 5 roundings over the sum of the magnitudes, rounded up.
+    #[inline]
+    pub fn value_error_q(&self, q: Vec3) -> f32 {
+        let q = q.as_dvec3();
+        up(crate::numeric::UNIT_ROUNDOFF as f64 * self.value_q_f64(q).abs() + self.value_error_q_f64(q))
+    }
+
+    /// γ₆₄(5) of the sum of the magnitudes of F's terms (the f64 evaluation).
+    fn value_error_q_f64(&self, q: DVec3) -> f64 {
+        let mag = q.x * q.x + q.z * q.z + (self.alpha * q.y * q.y).abs() + (self.beta * q.y).abs() + self.gamma.abs();
+        6.0 * U64 * mag
+    }
+
+    /// ∇F in q (f64, rounded once).
+    #[inline]
+    pub fn gradient_q(&self, q: Vec3) -> Vec3 {
+        self.gradient_q_f64(q.as_dvec3()).as_vec3()
+    }
+
+    /// F in q from an f64 q-space point (the kernel's f64 parameters).
+    pub fn value_q_f64(&self, q: DVec3) -> f64 {
         q.x * q.x + q.z * q.z - (self.alpha * q.y * q.y + self.beta * q.y + self.gamma)
     }
 
-    /// Its rounding bound: 5 roundings over the sum of the magnitudes (γ(5)).
-    #[inline]
-    pub fn value_error_q(&self, q: Vec3) -> f32 {
-        gamma(5) * (q.x * q.x + q.z * q.z + (self.alpha * q.y * q.y).abs() + (self.beta * q.y).abs() + self.gamma.abs())
-    }
-
-    /// ∇F in q.
-    #[inline]
-    pub fn gradient_q(&self, q: Vec3) -> Vec3 {
-        Vec3::new(2.0 * q.x, -(2.0 * self.alpha * q.y + self.beta), 2.0 * q.z)
-    }
-
-    /// F in q from an f64 q-space point (the f32 parameters, in f64).
-    pub fn value_q_f64(&self, q: DVec3) -> f64 {
-        q.x * q.x + q.z * q.z - (self.alpha as f64 * q.y * q.y + self.beta as f64 * q.y + self.gamma as f64)
-    }
-
     pub fn gradient_q_f64(&self, q: DVec3) -> DVec3 {
-        DVec3::new(2.0 * q.x, -(2.0 * self.alpha as f64 * q.y + self.beta as f64), 2.0 * q.z)
+        DVec3::new(2.0 * q.x, -(2.0 * self.alpha * q.y + self.beta), 2.0 * q.z)
+    }
+
+    /// Whether q (with rounding bands `e` per coordinate) lies in the q box of
+    /// the bounds.
+    #[inline(always)]
+    fn in_box(&self, q: DVec3, e: DVec3) -> bool {
+        (q + e).cmpge(self.box_lo).all() && (q - e).cmple(self.box_hi).all()
     }
 
     /// The closest hit in the ray's interval.
@@ -261,45 +317,44 @@ impl Axial {
         if !ray.is_valid() || !self.may_hit(ray) {
             return None;
         }
-        // τ in the scaled frame: q(τ) = o + τ·d with o = s·origin, d = sd·dir, so
-        // t = τ·sd/s.
-        let sd = ray.dir.abs().max_element().pow2_recip();
-        let d = ray.dir * sd;
-        let o = ray.origin * self.s;
+        // τ in the scaled frame: q(τ) = o + τ·d with o = s·origin, d = sd·dir
+        // (both exact in f64), so t = τ·sd/s.
+        let s = self.s as f64;
+        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
+        let d = ray.dir.as_dvec3() * sd;
+        let o = ray.origin.as_dvec3() * s;
         if !o.is_finite() {
             return None;
         }
-        let unscale = |tau: f32| (tau as f64 * sd as f64 / self.s as f64) as f32;
+        let k = sd / s;
         // Move the origin to the point of the ray closest to the centre; for a
         // cylinder, to (about) the point closest to its axis segment, where
         // every side hit lies within the radius: the shift then rounds the
-        // origin by u·(distance to the axis), never by u·(the length). (The
-        // centre shift failed for needle cylinders: a ray crossing one far from
-        // its middle moved by half the length along the ray, and the quadratic,
-        // formed from an origin hundreds of radii away, gave false hits; found
-        // by the `shapes` fuzz target.)
+        // origin by u₆₄·(distance to the axis), never by u₆₄·(the length). (The
+        // centre shift failed for needle cylinders in f32: a ray crossing one
+        // far from its middle moved by half the length along the ray, and the
+        // quadratic, formed from an origin hundreds of radii away, gave false
+        // hits; found by the `shapes` fuzz target.)
         let tc = if self.cylinder { self.axis_shift(o, d) } else { -(o - self.center).dot(d) / d.length_squared() };
         let o = o + d * tc;
         let mut best: Option<AxialHit> = None;
-        let consider = |sigma: f32, prim: u32, mut q: Vec3, best: &mut Option<AxialHit>| {
-            let t = unscale(tc + sigma);
+        let consider = |sigma: f64, prim: u32, q: DVec3, best: &mut Option<AxialHit>| {
+            let t = ((tc + sigma) * k) as f32;
             if ray.contains(t) && best.is_none_or(|b| t < b.t) {
-                if prim != SIDE {
-                    q.y = if prim == CAP_MIN { self.y_min } else { self.y_max };
-                }
-                *best = Some(AxialHit { t, prim, p: q * (1.0 / self.s) });
+                *best = Some(AxialHit { t, prim, q });
             }
         };
         // The side.
         let (al, be) = (self.alpha, self.beta);
         let a = d.x * d.x + d.z * d.z - al * d.y * d.y;
         let h = o.x * d.x + o.z * d.z - al * o.y * d.y - 0.5 * be * d.y;
-        let c = self.value_q(o);
-        if let Some((s0, s1)) = solve_quadratic_half_b(a, h, c) {
+        let c = self.value_q_f64(o);
+        if let Some((s0, s1)) = solve_half_b(a, h, c) {
             for sigma in [s0, s1] {
                 let q = o + d * sigma;
-                let band = 2.0 * f32::EPSILON * (o.y.abs() + (d.y * sigma).abs());
-                if q.y >= self.y_min - band && q.y <= self.y_max + band && q.is_finite() {
+                // Rounding of q = o + d·σ (and of o's shift) per coordinate.
+                let e = (o.abs() + (d * sigma).abs()) * (8.0 * U64);
+                if q.y >= self.y_min - e.y && q.y <= self.y_max + e.y && q.is_finite() && self.in_box(q, e) {
                     consider(sigma, SIDE, q, &mut best);
                 }
             }
@@ -311,12 +366,13 @@ impl Axial {
                     continue;
                 }
                 let sigma = (y - o.y) / d.y;
-                let q = o + d * sigma;
-                let (x, z) = (q.x, q.z);
-                let rho2 = x * x + z * z;
+                let mut q = o + d * sigma;
+                q.y = y;
+                let rho2 = q.x * q.x + q.z * q.z;
                 let mag = o.x.abs().max(o.z.abs()) + (d.x * sigma).abs().max((d.z * sigma).abs());
-                let band = 4.0 * f32::EPSILON * (r2 + 2.0 * mag * mag);
-                if rho2 <= r2 + band && rho2.is_finite() && band.is_finite() {
+                let band = 8.0 * U64 * (r2 + 2.0 * mag * mag);
+                let e = (o.abs() + (d * sigma).abs()) * (8.0 * U64);
+                if rho2 <= r2 + band && rho2.is_finite() && band.is_finite() && self.in_box(q, e) {
                     consider(sigma, prim, q, &mut best);
                 }
             }
@@ -325,13 +381,40 @@ impl Axial {
     }
 }
 
+/// The real roots of a·σ² + 2h·σ + c = 0 in f64 (q-form), ordered; a linear
+/// equation's single root twice; `None` for a negative or non-finite
+/// discriminant or no isolated root.
+#[inline(always)]
+fn solve_half_b(a: f64, h: f64, c: f64) -> Option<(f64, f64)> {
+    if !(a.is_finite() && h.is_finite() && c.is_finite()) {
+        return None;
+    }
+    if a == 0.0 {
+        if h == 0.0 {
+            return None;
+        }
+        let t = -c / (2.0 * h);
+        return Some((t, t));
+    }
+    let discrim = h * h - a * c;
+    if !(discrim >= 0.0) || !discrim.is_finite() {
+        return None;
+    }
+    let q = -(h + crate::float::sqrt_f64(discrim).copysign(h));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (q / a, c / q);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
 impl Axial {
     /// τ of the point of q(τ) = o + τ·d closest to the axis line, moved to the
     /// closest point to the nearer end of the axis segment when it falls
     /// beyond one (or, for a ray parallel to the axis, the segment's point
     /// nearest the origin).
     #[inline]
-    fn axis_shift(&self, o: Vec3, d: Vec3) -> f32 {
+    fn axis_shift(&self, o: DVec3, d: DVec3) -> f64 {
         let dxz = d.x * d.x + d.z * d.z;
         let (lo, hi) = (self.axis_lo, self.axis_hi);
         if dxz > 0.0 {
@@ -342,12 +425,12 @@ impl Axial {
             }
             let end = if y < lo { lo } else { hi };
             if end.is_finite() {
-                return -(o - Vec3::new(0.0, end, 0.0)).dot(d) / d.length_squared();
+                return -(o - DVec3::new(0.0, end, 0.0)).dot(d) / d.length_squared();
             }
             return tc;
         }
         let y = o.y.clamp(lo, hi);
-        if y.is_finite() { -(o - Vec3::new(0.0, y, 0.0)).dot(d) / d.length_squared() } else { 0.0 }
+        if y.is_finite() { -(o - DVec3::new(0.0, y, 0.0)).dot(d) / d.length_squared() } else { 0.0 }
     }
 }
 
@@ -388,33 +471,36 @@ fn tighten(a: f64, b: f64, g: f64, y0: f64, y1: f64) -> (f64, f64) {
 
 impl Axial {
     /// The hit record: the gradient normal on the side (the normal-from-gradient
-    /// path), ∓y on the caps; (u, v) as each shape documents: u = φ/2π with
-    /// φ = atan2(z, x) in [0, 2π); on the side v = (y − y_min)/(y_max − y_min)
-    /// when both ends are finite, else v = y (object space); on a cap
-    /// v = ρ/ρ_cap in [0, 1].
+    /// path, in f64 at the kernel's f64 point), ∓y on the caps; (u, v) as each
+    /// shape documents: u = φ/2π with φ = atan2(z, x) in [0, 2π); on the side
+    /// v = (y − y_min)/(y_max − y_min) when both ends are finite, else v = y
+    /// (object space); on a cap v = ρ/ρ_cap in [0, 1].
     #[inline]
     pub fn hit_record(&self, h: AxialHit, ray_dir: Vec3) -> crate::Hit {
-        let q = h.p * self.s;
-        let mut phi = crate::float::atan2(q.z, q.x);
+        let q = h.q;
+        // atan2 of the pair scaled by a power of two (exact; no underflow to 0).
+        let m = q.x.abs().max(q.z.abs());
+        let k = if m > 0.0 && m.is_finite() { m.pow2_recip() } else { 1.0 };
+        let mut phi = crate::float::atan2((q.z * k) as f32, (q.x * k) as f32);
         if phi < 0.0 {
             phi += core::f32::consts::TAU;
         }
         let u = (phi / core::f32::consts::TAU).min(1.0 - f32::EPSILON / 2.0);
         let (normal, v) = match h.prim {
             SIDE => {
-                let n = super::normal_from_gradient(self.gradient_q(q))
+                let n = super::implicit::normal_from_gradient_f64(self.gradient_q_f64(q))
                     .unwrap_or_else(|| super::normal_from_gradient(-ray_dir).unwrap_or(Vec3::Y));
                 let v = if self.y_min.is_finite() && self.y_max.is_finite() {
-                    ((q.y - self.y_min) / (self.y_max - self.y_min)).clamp(0.0, 1.0)
+                    ((q.y - self.y_min) / (self.y_max - self.y_min)).clamp(0.0, 1.0) as f32
                 } else {
-                    h.p.y
+                    (q.y / self.s as f64) as f32
                 };
                 (n, v)
             }
             CAP_MIN | CAP_MAX => {
                 let r2 = self.cap_r2[(h.prim - 1) as usize];
-                let rho = crate::float::sqrt(q.x * q.x + q.z * q.z);
-                let v = (rho / crate::float::sqrt(r2)).min(1.0);
+                let rho = crate::float::sqrt_f64(q.x * q.x + q.z * q.z);
+                let v = (rho / crate::float::sqrt_f64(r2)).min(1.0) as f32;
                 (if h.prim == CAP_MIN { -Vec3::Y } else { Vec3::Y }, v)
             }
             _ => (Vec3::Y, 0.0),

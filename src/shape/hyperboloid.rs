@@ -35,7 +35,9 @@ pub struct Hyperboloid {
 
 impl Hyperboloid {
     /// The hyperboloid with radial semi-axis `a` and axial semi-axis `c` (both
-    /// positive, finite) over [y_min, y_max].
+    /// positive, finite) over [y_min, y_max]; `None` also when the range is
+    /// empty or holds no surface (for two sheets, a range inside the gap
+    /// −c < y < c).
     ///
     /// ```
     /// use lancer::{Hyperboloid, Ray, Shape, Sheets, glam::Vec3};

@@ -55,6 +55,19 @@ pub trait Implicit {
     }
 }
 
+/// An f64 gradient normalised in f64 (scaled by a power of two first, so that
+/// no square under- or overflows) and rounded to f32: unit within about u;
+/// `None` for a zero or non-finite gradient.
+#[inline]
+pub(crate) fn normal_from_gradient_f64(g: glam::DVec3) -> Option<Vec3> {
+    let m = g.abs().max_element();
+    if !(m > 0.0 && m.is_finite()) {
+        return None;
+    }
+    let g = g * crate::numeric::Real::pow2_recip(m);
+    Some((g / crate::float::sqrt_f64(g.length_squared())).as_vec3())
+}
+
 /// ∇F normalised: the unit normal of an implicit surface. Normalised in f64 when
 /// the f32 squared length would be subnormal or overflow (gradients of tiny or
 /// huge shapes), so the result is unit within a few ulps for every finite,

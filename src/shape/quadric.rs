@@ -2,10 +2,13 @@
 
 use super::Shape;
 use super::bounding_sphere::BoundingSphere;
-use super::implicit::{Implicit, normal_from_gradient};
-use crate::numeric::{Real, gamma, solve_quadratic_half_b};
+use super::implicit::{Implicit, normal_from_gradient, normal_from_gradient_f64};
+use crate::numeric::Real;
 use crate::{Aabb, Hit, Ray};
-use glam::{DMat3, DVec3, Mat3, Vec3};
+use glam::{DMat3, DVec3, Vec3};
+
+/// f64 unit roundoff u₆₄ = 2⁻⁵³.
+const U64: f64 = f64::EPSILON / 2.0;
 
 /// The general quadric surface
 ///
@@ -29,35 +32,44 @@ use glam::{DMat3, DVec3, Mat3, Vec3};
 ///
 /// F is rewritten at construction, in f64, about the quadric's centre m
 /// (−½A⁻¹b when A is invertible, else the clip box's centre, else the origin):
-/// F(p) = δᵀAδ + b_mᵀδ + k_m, δ = p − m, so that a quadric far from the origin
-/// keeps its shape in f32 coefficients. The ray origin is moved to the point of
-/// the ray closest to m before the coefficients a = dᵀAd, h = dᵀ(Aδ + b_m/2),
-/// c = F(o) are formed; the discriminant h² − ac is Kahan's
-/// difference of products (≤ 1.5 ulp) and the roots the q-form. The exact point
-/// at the returned t lies within 8u·(|o − m| + L) of the surface (m the centre,
-/// L the size, distance measured as |F|/|∇F|), as measured in f64 by
-/// `tests/quadrics.rs` (max 2.4), and a ray whose line dips 4u·(|o − m| + L)
-/// inside the surface is never missed.
+/// F(p) = δᵀAδ + b_mᵀδ + k_m, δ = p − m, and kept in f64 (never rounded to f32:
+/// with a clip box far larger than the quadric, the scale follows the box and
+/// A/s², b_m/s, k_m span more than f32's range — a quadric clipped to a box of
+/// 3·10²⁵ lost b and k to underflow and reported hits 10²¹ away from its
+/// surface; found by the `shapes` fuzz target). The ray origin is moved to the
+/// point of the ray closest to m before the coefficients a = dᵀAd,
+/// h = dᵀ(Aδ + b_m/2), c = F(o) are formed, all in f64 from the f32 inputs
+/// (u₆₄ = 2⁻⁵³ per rounding), then the discriminant h² − ac and the q-form
+/// roots; t is rounded once to f32. So the exact point at the returned t lies
+/// within about u·|t·d| ≤ u·(|o − m| + L) of the surface (m the centre, L the
+/// size, distance measured as |F|/|∇F|; `tests/quadrics.rs` asserts
+/// 8u·(|o − m| + L), the former f32 kernel's bound, and prints the measured
+/// maximum), and a ray whose line dips 4u·(|o − m| + L) inside the surface is
+/// never missed. Hit points also lie in `bounds()` (checked, within 8u₆₄ of
+/// their magnitude).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quadric {
     coefficients: [f32; 10],
     /// In q = s·p, about the centre m (`center`, in q): G = δᵀ·a·δ + b·δ + c,
-    /// δ = q − m.
-    a: Mat3,
-    b: Vec3,
-    c: f32,
-    s: f32,
-    center: Vec3,
-    clip: Option<Aabb>,
+    /// δ = q − m; f64.
+    a: DMat3,
+    b: DVec3,
+    c: f64,
+    s: f64,
+    center: DVec3,
+    /// The clip box in q.
+    clip: Option<(DVec3, DVec3)>,
+    /// `bounds` in q: every hit point lies in it.
+    box_lo: DVec3,
+    box_hi: DVec3,
     reject: Option<BoundingSphere>,
     bounds: Aabb,
 }
 
 impl Quadric {
     /// The quadric of the ten coefficients (the order above), clipped to `clip`
-    /// if given. `None` if a coefficient is not finite, A, b are all zero, the
-    /// clip box is empty or not finite, or the scaled coefficients leave the
-    /// f32 range.
+    /// if given. `None` if a coefficient is not finite, A, b are all zero, or
+    /// the clip box is empty or not finite.
     ///
     /// ```
     /// use lancer::{Quadric, Ray, Shape, glam::Vec3};
@@ -128,50 +140,54 @@ impl Quadric {
         };
         let s = f64_pow2_recip(length);
         // In q = s·p: G(q) = δᵀ(A/s²)δ + (b_m/s)ᵀδ + k_m, δ = q − s·m; then one
-        // power of two for all.
+        // power of two for all (exact in f64, whose range holds every one of
+        // them for f32 coefficients).
         let (aq, bq, cq) = (a * (1.0 / (s * s)), bm * (1.0 / s), km);
         let big = abs_max(&aq).max(bq.abs().max_element()).max(cq.abs());
         let k = f64_pow2_recip(big);
         let (aq, bq, cq) = (aq * k, bq * k, cq * k);
-        let a32 = aq.as_mat3();
-        let (b32, c32) = (bq.as_vec3(), cq as f32);
-        let center = m32 * s as f32;
-        if !(a32.is_finite() && b32.is_finite() && c32.is_finite() && center.is_finite()) {
+        let center = m * s;
+        if !(aq.is_finite() && bq.is_finite() && cq.is_finite() && center.is_finite() && s.is_finite()) {
             return None;
         }
-        // Everything below from the f32 coefficients (the shape they define).
-        let (aq, bq, cq) = (a32.as_dmat3(), b32.as_dvec3(), c32 as f64);
-        let clip_q = clip.map(|bx| Aabb { min: bx.min * s as f32, max: bx.max * s as f32 });
+        let clip_q = clip.map(|bx| (bx.min.as_dvec3() * s, bx.max.as_dvec3() * s));
         let mut q_box = match ellipsoid_box(&aq, bq, cq) {
-            Some(b) if !b.is_empty() => Aabb { min: b.min + center, max: b.max + center },
-            Some(b) => b,
-            None => Aabb::INFINITE,
+            Some(Some((lo, hi))) => Some((lo + center, hi + center)),
+            Some(None) => None,
+            None => Some((DVec3::NEG_INFINITY, DVec3::INFINITY)),
         };
-        if let Some(cb) = clip_q {
-            q_box = q_box.intersection(cb);
-            if q_box.is_empty() {
-                q_box = Aabb::EMPTY;
-            }
+        if let (Some((lo, hi)), Some((clo, chi))) = (q_box, clip_q) {
+            let (lo, hi) = (lo.max(clo), hi.min(chi));
+            q_box = (lo.cmple(hi).all()).then_some((lo, hi));
         }
-        let reject = BoundingSphere::around(&q_box);
-        let inv_s = (1.0 / s) as f32;
-        let bounds = if q_box.is_finite() && !q_box.is_empty() {
-            let b = Aabb { min: q_box.min * inv_s, max: q_box.max * inv_s };
-            let pad = (b.extent() + b.min.abs().max(b.max.abs())) * (16.0 * f32::EPSILON);
-            Aabb { min: b.min - pad, max: b.max + pad }
-        } else if q_box.is_empty() {
-            Aabb::EMPTY
+        // Object-space bounds: the q box unscaled (exact), padded by 16u of its
+        // size and position, rounded outwards; empty for an empty surface,
+        // infinite when any side is.
+        let bounds = match q_box {
+            None => Aabb::EMPTY,
+            Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
+                let (lo, hi) = (lo / s, hi / s);
+                let pad = (hi - lo + lo.abs().max(hi.abs())) * (16.0 * f32::EPSILON as f64);
+                outward(lo - pad, hi + pad)
+            }
+            Some(_) => Aabb::INFINITE,
+        };
+        let reject = q_box.and_then(|(lo, hi)| BoundingSphere::around(&outward(lo, hi)));
+        let (box_lo, box_hi) = if bounds.is_empty() {
+            (DVec3::INFINITY, DVec3::NEG_INFINITY)
         } else {
-            Aabb::INFINITE
+            (bounds.min.as_dvec3() * s, bounds.max.as_dvec3() * s)
         };
         Some(Quadric {
             coefficients: coefficients.map(|x| x as f32),
-            a: a32,
-            b: b32,
-            c: c32,
-            s: s as f32,
+            a: aq,
+            b: bq,
+            c: cq,
+            s,
             center,
             clip: clip_q,
+            box_lo,
+            box_hi,
             reject,
             bounds,
         })
@@ -188,30 +204,33 @@ impl Quadric {
             None => true,
             Some(sphere) => {
                 let sd = ray.dir.abs().max_element().pow2_recip();
-                sphere.may_hit(ray.origin * self.s, ray.dir * sd)
+                let o = (ray.origin.as_dvec3() * self.s).as_vec3();
+                // An origin beyond f32's range in q: let the kernel decide.
+                !o.is_finite() || sphere.may_hit(o, ray.dir * sd)
             }
         }
     }
 
-    /// G at δ = q − m.
+    /// G at δ = q − m (f64).
     #[inline]
-    fn g(&self, delta: Vec3) -> f32 {
+    fn g(&self, delta: DVec3) -> f64 {
         delta.dot(self.a * delta) + self.b.dot(delta) + self.c
     }
 
     /// The closest hit: (t, the hit point's δ = q − m).
     #[inline]
-    fn first(&self, ray: &Ray) -> Option<(f32, Vec3)> {
+    fn first(&self, ray: &Ray) -> Option<(f32, DVec3)> {
         if !ray.is_valid() || self.bounds.is_empty() || !self.may_hit(ray) {
             return None;
         }
-        let sd = ray.dir.abs().max_element().pow2_recip();
-        let d = ray.dir * sd;
-        let o = ray.origin * self.s;
+        // q(τ) = o + τ·d with o = s·origin, d = sd·dir (exact in f64): t = τ·sd/s.
+        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
+        let d = ray.dir.as_dvec3() * sd;
+        let o = ray.origin.as_dvec3() * self.s;
         if !o.is_finite() {
             return None;
         }
-        let unscale = |tau: f32| (tau as f64 * sd as f64 / self.s as f64) as f32;
+        let k = sd / self.s;
         // δ = q − m: the origin relative to the centre, moved to the point of
         // the ray closest to it.
         let rel = o - self.center;
@@ -221,20 +240,70 @@ impl Quadric {
         let a = d.dot(ad);
         let h = o.dot(ad) + 0.5 * self.b.dot(d);
         let c = self.g(o);
-        let (s0, s1) = solve_quadratic_half_b(a, h, c)?;
+        let (s0, s1) = solve_half_b(a, h, c)?;
         for sigma in [s0, s1] {
-            let t = unscale(tc + sigma);
+            let t = ((tc + sigma) * k) as f32;
             if !ray.contains(t) {
                 continue;
             }
             let delta = o + d * sigma;
-            if !delta.is_finite() || self.clip.is_some_and(|b| !b.contains(delta + self.center)) {
+            let q = delta + self.center;
+            if !q.is_finite() || self.clip.is_some_and(|(lo, hi)| !(q.cmpge(lo).all() && q.cmple(hi).all())) {
+                continue;
+            }
+            // In the bounds, within the rounding of q = m + o + d·σ.
+            let e = (o.abs() + (d * sigma).abs() + self.center.abs()) * (8.0 * U64);
+            if !((q + e).cmpge(self.box_lo).all() && (q - e).cmple(self.box_hi).all()) {
                 continue;
             }
             return Some((t, delta));
         }
         None
     }
+}
+
+/// The real roots of a·σ² + 2h·σ + c = 0 in f64 (q-form), ordered; a linear
+/// equation's single root twice; `None` for a negative or non-finite
+/// discriminant or no isolated root.
+#[inline(always)]
+fn solve_half_b(a: f64, h: f64, c: f64) -> Option<(f64, f64)> {
+    if !(a.is_finite() && h.is_finite() && c.is_finite()) {
+        return None;
+    }
+    if a == 0.0 {
+        if h == 0.0 {
+            return None;
+        }
+        let t = -c / (2.0 * h);
+        return Some((t, t));
+    }
+    let discrim = h * h - a * c;
+    if !(discrim >= 0.0) || !discrim.is_finite() {
+        return None;
+    }
+    let q = -(h + crate::float::sqrt_f64(discrim).copysign(h));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (q / a, c / q);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
+/// The f32 at or below x.
+fn down(x: f64) -> f32 {
+    let y = x as f32;
+    if y as f64 > x { y.next_down() } else { y }
+}
+
+/// The f32 at or above x.
+fn up(x: f64) -> f32 {
+    let y = x as f32;
+    if (y as f64) < x { y.next_up() } else { y }
+}
+
+/// The f32 box around an f64 box (rounded outwards).
+fn outward(lo: DVec3, hi: DVec3) -> Aabb {
+    Aabb { min: Vec3::new(down(lo.x), down(lo.y), down(lo.z)), max: Vec3::new(up(hi.x), up(hi.y), up(hi.z)) }
 }
 
 /// 2^−⌊log₂ x⌋ for a positive f64 (clamped to the normal range).
@@ -249,9 +318,9 @@ fn abs_max(a: &DMat3) -> f64 {
 /// The box of G(δ) = δᵀAδ + bᵀδ + c = 0 when A is definite: the ellipsoid
 /// (δ − m)ᵀA(δ − m) = −G(m) about m = −½A⁻¹b, half-extents √(−G(m)·(A⁻¹)ᵢᵢ)
 /// (A made positive definite by the sign of G), padded by 1e-6 relative for the
-/// f64 rounding of this computation; an empty box when −G(m) has the wrong sign
-/// (no surface); `None` when A is not definite.
-fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
+/// f64 rounding of this computation; `Some(None)` when −G(m) has the wrong sign
+/// (no surface); `None` when A is not definite (or the box is not finite).
+fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64) -> Option<Option<(DVec3, DVec3)>> {
     // Sylvester's criterion for ±A.
     let minors = |a: &DMat3| {
         let m1 = a.x_axis.x;
@@ -270,21 +339,21 @@ fn ellipsoid_box(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
     let m = a.inverse() * (b * -0.5);
     let gm = 0.5 * b.dot(m) + c; // G(m) with A·m = −b/2
     if !(gm < 0.0) {
-        return Some(Aabb::EMPTY);
+        return Some(None);
     }
     let inv = a.inverse();
     let h = DVec3::new(inv.x_axis.x, inv.y_axis.y, inv.z_axis.z) * -gm;
     let h = DVec3::new(h.x.max(0.0).sqrt(), h.y.max(0.0).sqrt(), h.z.max(0.0).sqrt()) * (1.0 + 1e-6);
-    let b = Aabb { min: (m - h).as_vec3(), max: (m + h).as_vec3() };
-    b.is_finite().then_some(b)
+    let (lo, hi) = (m - h, m + h);
+    (lo.is_finite() && hi.is_finite()).then_some(Some((lo, hi)))
 }
 
 impl Shape for Quadric {
     /// The a posteriori distance of p plus the stated band 8u·(|p − m| + L),
     /// L ≤ 2/s (s brings the size into [1, 2)).
     fn spawn_error(&self, p: Vec3, _hit: &Hit) -> Option<f32> {
-        let s = self.s as f64;
-        let rel = (p.as_dvec3() * s - self.center.as_dvec3()).length();
+        let s = self.s;
+        let rel = (p.as_dvec3() * s - self.center).length();
         let band = 8.0 * crate::numeric::UNIT_ROUNDOFF as f64 * (rel + 2.0) / s;
         super::implicit_spawn_error(self, p, band)
     }
@@ -295,7 +364,7 @@ impl Shape for Quadric {
 
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let (t, q) = self.first(ray)?;
-        let normal = normal_from_gradient(self.a * q * 2.0 + self.b)
+        let normal = normal_from_gradient_f64(self.a * q * 2.0 + self.b)
             .unwrap_or_else(|| normal_from_gradient(-ray.dir).unwrap_or(Vec3::Y));
         Some(Hit { t, prim: 0, u: 0.0, v: 0.0, normal })
     }
@@ -306,33 +375,33 @@ impl Shape for Quadric {
 }
 
 impl Implicit for Quadric {
+    /// G in f64, rounded once.
     #[inline]
     fn value(&self, p: Vec3) -> f32 {
-        self.g(p * self.s - self.center)
+        self.value_f64(p.as_dvec3()) as f32
     }
 
     #[inline]
     fn gradient(&self, p: Vec3) -> Vec3 {
+        self.gradient_f64(p.as_dvec3()).as_vec3()
+    }
+
+    fn value_f64(&self, p: DVec3) -> f64 {
+        self.g(p * self.s - self.center)
+    }
+
+    fn gradient_f64(&self, p: DVec3) -> DVec3 {
         let delta = p * self.s - self.center;
         (self.a * delta * 2.0 + self.b) * self.s
     }
 
-    fn value_f64(&self, p: DVec3) -> f64 {
-        let delta = p * self.s as f64 - self.center.as_dvec3();
-        delta.dot(self.a.as_dmat3() * delta) + self.b.as_dvec3().dot(delta) + self.c as f64
-    }
-
-    fn gradient_f64(&self, p: DVec3) -> DVec3 {
-        let s = self.s as f64;
-        let delta = p * s - self.center.as_dvec3();
-        (self.a.as_dmat3() * delta * 2.0 + self.b.as_dvec3()) * s
-    }
-
     fn value_error(&self, p: Vec3) -> f32 {
-        // δᵀ(Aδ): 3 + 3 roundings per term, then b·δ and c, and δ's own
-        // subtraction: γ(11) of the sum of the magnitudes of every term.
-        let q = (p * self.s - self.center).abs();
-        let abs_a = Mat3::from_cols(self.a.x_axis.abs(), self.a.y_axis.abs(), self.a.z_axis.abs());
-        gamma(11) * (q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs())
+        // The final rounding to f32 (u·|G|) plus the f64 evaluation's: δᵀ(Aδ)
+        // 3 + 3 roundings per term, then b·δ and c, and δ's own subtraction:
+        // γ₆₄(11) of the sum of the magnitudes of every term; rounded up.
+        let q = (p.as_dvec3() * self.s - self.center).abs();
+        let abs_a = DMat3::from_cols(self.a.x_axis.abs(), self.a.y_axis.abs(), self.a.z_axis.abs());
+        let mag = q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs();
+        up(crate::numeric::UNIT_ROUNDOFF as f64 * self.value_f64(p.as_dvec3()).abs() + 12.0 * U64 * mag)
     }
 }
