@@ -295,7 +295,7 @@ fn two_sheet_vertex_at_the_end_of_the_range() {
     if let Some(hit) = h.intersect(&ray) {
         assert!(box_excess(&h, &ray, hit.t) <= 4.0, "{hit:?} outside {:?}", h.bounds());
     }
-    let (a, c) = (1.4773894548416138f32, 1.6830850839614868f32);
+    let (a, c) = (1.4773895f32, 1.6830851f32);
     let h = Hyperboloid::new(Sheets::Two, a, c, -1.5 * c, c, false).unwrap();
     let ray = Ray::new(Vec3::new(0.0, 3.0 * c, 0.0), -Vec3::Y);
     let hit = h.intersect(&ray).expect("the lower sheet");

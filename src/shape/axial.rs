@@ -139,7 +139,7 @@ impl Axial {
         // In q: exact scalings by powers of two (f64 has the range for them).
         let (a, b, g) = (alpha, beta * s, gamma_ * s * s);
         let (y0, y1) = (y_min * s, y_max * s);
-        if !(b.is_finite() && g.is_finite()) || !(y0 < y1) {
+        if !(b.is_finite() && g.is_finite() && y0 < y1) {
             return None;
         }
         let rho2 = |y: f64| (a * y * y + b * y + g).max(0.0);
