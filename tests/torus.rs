@@ -12,7 +12,8 @@
 //! Notation: u = 2⁻²⁴, E = u·(R + r) (the kernel advances the ray origin to the
 //! bounding sphere by a fused multiply-add, so its rounding is of the torus's
 //! size, not of the camera distance). Asserted for the kernel's solver
-//! (`BracketedFactored`), with the bound `Torus` documents:
+//! (`BracketedFactoredF64`) and its f32 form (`BracketedFactored`), with the
+//! bound `Torus` documents (stated for the f32 form; the f64 one is well inside):
 //!
 //! - no false misses where the line dips deeper than `MARGIN`·E into the
 //!   tube, and no false hits where it stays that far out, counted over every
@@ -294,6 +295,11 @@ fn q(v: &mut [f64], p: f64) -> f64 {
     v[((v.len() - 1) as f64 * p) as usize]
 }
 
+/// The solvers the stated bound is asserted for: the kernel's and its f32 form.
+fn asserted(solver: QuarticSolver) -> bool {
+    matches!(solver, QuarticSolver::BracketedFactored | QuarticSolver::BracketedFactoredF64)
+}
+
 fn measure(n: usize) {
     println!(
         "| camera | solver | rays | hits | clear hits | false misses (rate) | false hits | t error p50 / p99 / max (ulp) | max D-r / (E + u t d) |"
@@ -305,7 +311,7 @@ fn measure(n: usize) {
             let mut tl = Tally::default();
             for _ in 0..n {
                 let s = sample(&mut rng, distance);
-                tally(&s, solver, &mut tl, solver == QuarticSolver::BracketedFactored);
+                tally(&s, solver, &mut tl, asserted(solver));
             }
             let (p50, p99, mx) = (q(&mut tl.ulps, 0.5), q(&mut tl.ulps, 0.99), q(&mut tl.ulps, 1.0));
             let smax = q(&mut tl.surface, 1.0);
@@ -319,7 +325,7 @@ fn measure(n: usize) {
                 tl.false_misses as f64 / tl.rays as f64,
                 tl.false_hits
             );
-            if solver == QuarticSolver::BracketedFactored {
+            if asserted(solver) {
                 assert!(tl.first_failure.is_none(), "{distance}R: {}", tl.first_failure.unwrap());
                 assert!(p99 <= T_ULPS_P99, "{distance}R: p99 {p99:.1} ulp > {T_ULPS_P99}");
                 assert!(smax <= MARGIN, "{distance}R: hit point {smax:.2} (E + u|t||d|) from the surface > {MARGIN}");
@@ -396,6 +402,19 @@ fn documented_cases() {
     let h = t.intersect(&Ray::new(Vec3::new(2.0, 3.0, 0.0), -Vec3::Y)).unwrap();
     assert!((h.t - 2.5).abs() < 1e-6 && (h.v - 0.25).abs() < 1e-6 && (h.normal - Vec3::Y).length() < 1e-6);
     assert!(t.intersect(&Ray::new(Vec3::new(0.0, 3.0, 0.0), -Vec3::Y)).is_none());
+    // A near-horn torus (r = R(1 − 10⁻⁶)) and a line parallel to its axis,
+    // inside the tube by 6× the f32 bound over t in ±8.26·10⁵ (f64 reference
+    // of the factored form): the f32 quartic formed at the bounding sphere's
+    // entry (t_min = −∞) lost both roots (`torus` fuzz target); the kernel's
+    // f64 one keeps them, from either start.
+    let horn = Torus::new(1.0241393e-18, 1.0241383e-18).unwrap();
+    for (t_min, want) in [(f32::NEG_INFINITY, -826_236.0), (0.0, 826_228.0)] {
+        let o = Vec3::new(1.9409178e-23, 2.9916028e-26, 0.0);
+        let ray = Ray::with_interval(o, Vec3::new(0.0, 7.42517e-27, 0.0), t_min, f32::INFINITY);
+        let h = horn.intersect(&ray).expect("the near-horn tube");
+        assert!((h.t as f64 / want - 1.0).abs() < 1e-5, "{t_min}: {h:?}");
+        assert!(horn.occluded(&ray));
+    }
     assert!(Torus::new(1.0, 1.0).is_none() && Torus::new(1.0, 0.0).is_none() && Torus::new(f32::NAN, 0.1).is_none());
 }
 
@@ -416,12 +435,12 @@ proptest! {
     fn every_ray_agrees_with_the_reference(seed in any::<u64>(), distance in 2.0f64..1e3) {
         let s = sample(&mut Rng(seed), distance);
         let mut tl = Tally::default();
-        tally(&s, QuarticSolver::BracketedFactored, &mut tl, true);
+        tally(&s, QuarticSolver::default(), &mut tl, true);
         prop_assert!(tl.first_failure.is_none(), "{}", tl.first_failure.unwrap());
         prop_assert!(tl.surface.iter().all(|&x| x <= MARGIN), "hit point {:?} (E + u|t||d|) off", tl.surface);
         prop_assert!(tl.normal <= 1.0, "normals differ by {:.2} of the tolerance", tl.normal);
         let r = reference(s.big, s.small, &s.ray);
-        let roots = s.torus.roots_with(&s.ray, QuarticSolver::BracketedFactored);
+        let roots = s.torus.roots_with(&s.ray, QuarticSolver::default());
         let (o, d) = (s.ray.origin.as_dvec3(), s.ray.dir.as_dvec3());
         let e = U * (s.big + s.small);
         for c in r.crossings.iter().filter(|c| c.depth > MARGIN * e) {

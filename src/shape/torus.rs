@@ -23,16 +23,28 @@ pub enum QuarticSolver {
     BracketedExpanded,
     /// [`polynomial_roots_in_with`]: the same structure from the quartic's
     /// coefficients, every sign from the factored F along the ray — each root
-    /// bracketed to 2 ulps by a sign change of F itself (the kernel's choice).
-    #[default]
+    /// bracketed to 2 ulps by a sign change of F itself.
     BracketedFactored,
+    /// [`QuarticSolver::BracketedFactored`] in f64 from the ray's f32 values,
+    /// t rounded once to f32 (the kernel's choice). In f32, the coefficients
+    /// formed at the bounding sphere's entry carry errors of u·(R + r)⁴, which
+    /// can exceed the quartic's depth between two roots far from the entry (a
+    /// near-horn torus lost both roots of a line 6× the f32 bound inside its
+    /// tube, found by the `torus` fuzz target); in f64 the same construction is
+    /// 2²⁹ times finer at about the same cost.
+    #[default]
+    BracketedFactoredF64,
 }
 
 impl QuarticSolver {
     /// Every solver, the kernel's last (the `…Variant::ALL` convention of
     /// [`crate::variants`]).
-    pub const ALL: [QuarticSolver; 3] =
-        [QuarticSolver::Ferrari, QuarticSolver::BracketedExpanded, QuarticSolver::BracketedFactored];
+    pub const ALL: [QuarticSolver; 4] = [
+        QuarticSolver::Ferrari,
+        QuarticSolver::BracketedExpanded,
+        QuarticSolver::BracketedFactored,
+        QuarticSolver::BracketedFactoredF64,
+    ];
 
     /// A stable name for tables.
     pub fn name(self) -> &'static str {
@@ -40,6 +52,7 @@ impl QuarticSolver {
             QuarticSolver::Ferrari => "ferrari",
             QuarticSolver::BracketedExpanded => "bracketed-expanded",
             QuarticSolver::BracketedFactored => "bracketed-factored",
+            QuarticSolver::BracketedFactoredF64 => "bracketed-factored-f64",
         }
     }
 }
@@ -70,7 +83,7 @@ impl QuarticSolver {
 /// E of the exact line, E = u·(R + r), however far the camera is, and the
 /// coefficients are of the torus's size, not of its distance.
 ///
-/// The kernel's solver ([`QuarticSolver::BracketedFactored`]) takes the monotone
+/// The bracketed solver ([`QuarticSolver::BracketedFactored`]) takes the monotone
 /// pieces from the quartic's derivatives and every sign from g₁·g₂ evaluated
 /// at the rounded point o′ + σ·d (one FMA per coordinate), so each returned
 /// root is bracketed to 2u·|σ| by a computed sign change of F, with F's own
@@ -90,6 +103,13 @@ impl QuarticSolver {
 /// 0.2 / 0.5 / 3.6 ulp, ≤ 1.00. The same solver with the quartic's own signs
 /// ([`QuarticSolver::BracketedExpanded`]) gives 8 and 12 false hits and points
 /// up to 54 of those units away; Ferrari misses 0.9% of the clear hits.
+///
+/// The kernel ([`QuarticSolver::BracketedFactoredF64`]) runs that construction
+/// and solver in f64 from the ray's f32 values and rounds t once: every u above
+/// becomes 2⁻⁵³ but for t's own rounding, so the bound holds with room, and it
+/// also holds where the f32 coefficients' error u·(R + r)⁴ exceeds the
+/// quartic's depth between two roots far from the entry (a near-horn torus, a
+/// line parallel to its axis: both roots lost in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Torus {
     major: f32,
@@ -154,7 +174,7 @@ impl<T: Real> TorusQuartic<T> {
         let all = match solver {
             QuarticSolver::Ferrari => ferrari_quartic_roots(&self.coefficients),
             QuarticSolver::BracketedExpanded => polynomial_roots_in(&self.coefficients, lo, hi),
-            QuarticSolver::BracketedFactored => {
+            QuarticSolver::BracketedFactored | QuarticSolver::BracketedFactoredF64 => {
                 polynomial_roots_in_with(&self.coefficients, lo, hi, |s| self.factored_value(s))
             }
         };
@@ -338,25 +358,64 @@ impl Torus {
     /// t, not yet clipped to the ray's interval) by `solver`.
     pub fn roots_with(&self, ray: &Ray, solver: QuarticSolver) -> Roots<f32> {
         let mut out = Roots::new();
-        let Some(q) = self.quartic(ray) else { return out };
-        for &sigma in q.roots(solver).as_slice() {
-            out.push(q.t(sigma) as f32);
+        if solver == QuarticSolver::BracketedFactoredF64 {
+            for &t in self.roots_f64(ray).as_slice() {
+                out.push(t as f32);
+            }
+        } else if let Some(q) = self.quartic(ray) {
+            for &sigma in q.roots(solver).as_slice() {
+                out.push(q.t(sigma) as f32);
+            }
         }
         out.sort();
         out
+    }
+
+    /// The ray's quartic as [`Torus::quartic`] builds it, in f64 from the ray's
+    /// f32 values (the scalings are powers of two: exact in either precision).
+    pub fn quartic_f64(&self, ray: &Ray) -> Option<TorusQuartic<f64>> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
+        let s = self.s as f64;
+        let d = (ray.dir.as_dvec3() * sd).to_array();
+        let o = (ray.origin.as_dvec3() * s).to_array();
+        if !o.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let scale = sd / s;
+        let tau = |t: f32| t as f64 / scale;
+        ray_quartic(self.rq as f64, self.rrq as f64, o, d, tau(ray.t_min), tau(ray.t_max), scale)
     }
 
     /// The closest hit by `solver` (the [`Shape`] methods use
     /// [`QuarticSolver::BracketedFactored`]).
     #[inline]
     pub fn intersect_with(&self, ray: &Ray, solver: QuarticSolver) -> Option<Hit> {
-        let q = self.quartic(ray)?;
+        let (t, p) = if solver == QuarticSolver::BracketedFactoredF64 {
+            Self::first_root(&self.quartic_f64(ray)?, ray, solver)?
+        } else {
+            Self::first_root(&self.quartic(ray)?, ray, solver)?
+        };
+        self.hit_at(t, p, ray)
+    }
+
+    /// The first root of `q` by `solver` whose t (rounded to f32) lies in the
+    /// ray's interval, and its scaled-frame point from the advanced origin
+    /// (within a few E of the surface; not ray.at(t), off by u·|o|, the
+    /// camera's distance).
+    #[inline]
+    fn first_root<T: Real>(q: &TorusQuartic<T>, ray: &Ray, solver: QuarticSolver) -> Option<(f32, Vec3)> {
         let roots = q.roots(solver);
         let (sigma, t) = roots.as_slice().iter().map(|&s| (s, q.t(s) as f32)).find(|&(_, t)| ray.contains(t))?;
-        // The point from the advanced origin (within a few E of the surface),
-        // not ray.at(t) (off by u·|o|, the camera's distance).
         let [x, y, z] = q.point(sigma);
-        let p = Vec3::new(x, y, z);
+        Some((t, Vec3::new(x.to_f64() as f32, y.to_f64() as f32, z.to_f64() as f32)))
+    }
+
+    /// The hit record at t with the scaled-frame point p.
+    #[inline]
+    fn hit_at(&self, t: f32, p: Vec3, ray: &Ray) -> Option<Hit> {
         let normal = normal_from_gradient(self.gradient_scaled(p))
             .or_else(|| normal_from_gradient(self.analytic_normal_scaled(p)))
             .or_else(|| normal_from_gradient(-ray.dir))
@@ -370,22 +429,12 @@ impl Torus {
         Some(Hit { t, prim: 0, u, v, normal })
     }
 
-    /// The ray's roots in f64 from its f32 values: the same construction (scaled
-    /// frame, origin advanced to the bounding sphere) and the kernel's solver
-    /// (factored signs), in double precision — about 2²⁹ times finer than the
-    /// kernel, as ray parameters t.
+    /// The ray's roots in f64 from its f32 values, as ray parameters t: the
+    /// kernel's ([`QuarticSolver::BracketedFactoredF64`]) before their rounding
+    /// to f32.
     pub fn roots_f64(&self, ray: &Ray) -> Roots<f64> {
         let mut out = Roots::new();
-        if !ray.is_valid() {
-            return out;
-        }
-        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
-        let s = self.s as f64;
-        let d = (ray.dir.as_dvec3() * sd).to_array();
-        let o = (ray.origin.as_dvec3() * s).to_array();
-        let scale = sd / s;
-        let tau = |t: f32| t as f64 / scale;
-        let Some(q) = ray_quartic(self.rq as f64, self.rrq as f64, o, d, tau(ray.t_min), tau(ray.t_max), scale) else {
+        let Some(q) = self.quartic_f64(ray) else {
             return out;
         };
         for &sigma in q.roots(QuarticSolver::BracketedFactored).as_slice() {
@@ -438,12 +487,12 @@ impl Shape for Torus {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.intersect_with(ray, QuarticSolver::BracketedFactored)
+        self.intersect_with(ray, QuarticSolver::BracketedFactoredF64)
     }
 
     fn occluded(&self, ray: &Ray) -> bool {
-        let Some(q) = self.quartic(ray) else { return false };
-        q.roots(QuarticSolver::BracketedFactored).as_slice().iter().any(|&s| ray.contains(q.t(s) as f32))
+        let Some(q) = self.quartic_f64(ray) else { return false };
+        q.roots(QuarticSolver::BracketedFactoredF64).as_slice().iter().any(|&s| ray.contains(q.t(s) as f32))
     }
 }
 

@@ -194,7 +194,7 @@ mod tests {
         // ulps, for cameras at 3R and at 100R.
         for k in [3, 100] {
             let cs = cases(Dist::Camera(k), 4000, &mut Rng::new(31, "test"));
-            let s = score(&cs, QuarticSolver::BracketedFactored).summary();
+            let s = score(&cs, QuarticSolver::default()).summary();
             assert!(s.ref_hits > 1000, "{k}R: {s:?}");
             assert_eq!((s.clear_false_misses, s.clear_false_hits), (0, 0), "{k}R: {s:?}");
             assert!(s.false_misses <= 1, "{k}R: {s:?}");
@@ -208,7 +208,7 @@ mod tests {
         // closed form's t error or decisions degrade, the kernel's do not.
         let cs = cases(Dist::Distance(3), 4000, &mut Rng::new(32, "test"));
         let ferrari = score(&cs, QuarticSolver::Ferrari).summary();
-        let kernel = score(&cs, QuarticSolver::BracketedFactored).summary();
+        let kernel = score(&cs, QuarticSolver::default()).summary();
         assert_eq!((kernel.clear_false_misses, kernel.clear_false_hits), (0, 0), "{kernel:?}");
         assert!(
             ferrari.clear_false_misses + ferrari.clear_false_hits > 0 || ferrari.t_p99 > 10.0 * kernel.t_p99,
