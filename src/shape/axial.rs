@@ -226,13 +226,14 @@ impl Axial {
     /// sphere (always true for unbounded shapes).
     #[inline]
     pub fn may_hit(&self, ray: &Ray) -> bool {
-        match &self.reject {
-            None => true,
-            Some(sphere) => {
-                let sd = ray.dir.abs().max_element().pow2_recip();
-                sphere.may_hit(ray.origin * self.s, ray.dir * sd)
-            }
-        }
+        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
+        self.may_hit_q(ray.origin.as_dvec3() * self.s as f64, ray.dir.as_dvec3() * sd)
+    }
+
+    /// The quick reject in q, f64 (d scaled as in `intersect`).
+    #[inline(always)]
+    fn may_hit_q(&self, o: DVec3, d: DVec3) -> bool {
+        self.reject.as_ref().is_none_or(|sphere| sphere.may_hit_f64(o, d))
     }
 
     /// [`crate::Shape::spawn_error`]: p's distance from the side (a posteriori,
@@ -314,7 +315,7 @@ impl Axial {
     /// The closest hit in the ray's interval.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<AxialHit> {
-        if !ray.is_valid() || !self.may_hit(ray) {
+        if !ray.is_valid() {
             return None;
         }
         // τ in the scaled frame: q(τ) = o + τ·d with o = s·origin, d = sd·dir
@@ -323,7 +324,7 @@ impl Axial {
         let sd = ray.dir.abs().max_element().pow2_recip() as f64;
         let d = ray.dir.as_dvec3() * sd;
         let o = ray.origin.as_dvec3() * s;
-        if !o.is_finite() {
+        if !o.is_finite() || !self.may_hit_q(o, d) {
             return None;
         }
         let k = sd / s;

@@ -51,6 +51,18 @@ impl BoundingSphere {
         !(l.length_squared() > reach * reach * (1.0 + gamma(4) as f64))
     }
 
+    /// [`BoundingSphere::may_hit`] in f64 (for the f64 kernels: no f32 lane of
+    /// theirs then meets leftover f64 bits, whose denormal patterns cost a
+    /// microcode assist per operation). `d` pre-scaled as there; l is within
+    /// ~6u₆₄·|f| of the exact offset, covered by the reach's 16u₆₄·|f|.
+    #[inline(always)]
+    pub fn may_hit_f64(&self, o: glam::DVec3, d: glam::DVec3) -> bool {
+        let f = o - self.center.as_dvec3();
+        let l = f - d * (f.dot(d) / d.length_squared());
+        let reach = self.radius as f64 + 16.0 * (f64::EPSILON / 2.0) * 1.8 * f.abs().max_element();
+        !(l.length_squared() > reach * reach)
+    }
+
     /// [`BoundingSphere::may_hit`] for a ray, with its direction scaled by a power
     /// of two first (exact).
     #[inline]

@@ -200,15 +200,14 @@ impl Quadric {
 
     /// The quick conservative reject (the bounding sphere of finite bounds).
     pub fn may_hit(&self, ray: &Ray) -> bool {
-        match &self.reject {
-            None => true,
-            Some(sphere) => {
-                let sd = ray.dir.abs().max_element().pow2_recip();
-                let o = (ray.origin.as_dvec3() * self.s).as_vec3();
-                // An origin beyond f32's range in q: let the kernel decide.
-                !o.is_finite() || sphere.may_hit(o, ray.dir * sd)
-            }
-        }
+        let sd = ray.dir.abs().max_element().pow2_recip() as f64;
+        self.may_hit_q(ray.origin.as_dvec3() * self.s, ray.dir.as_dvec3() * sd)
+    }
+
+    /// The quick reject in q, f64 (d scaled as in `first`).
+    #[inline(always)]
+    fn may_hit_q(&self, o: DVec3, d: DVec3) -> bool {
+        self.reject.as_ref().is_none_or(|sphere| sphere.may_hit_f64(o, d))
     }
 
     /// G at δ = q − m (f64).
@@ -220,14 +219,14 @@ impl Quadric {
     /// The closest hit: (t, the hit point's δ = q − m).
     #[inline]
     fn first(&self, ray: &Ray) -> Option<(f32, DVec3)> {
-        if !ray.is_valid() || self.bounds.is_empty() || !self.may_hit(ray) {
+        if !ray.is_valid() || self.bounds.is_empty() {
             return None;
         }
         // q(τ) = o + τ·d with o = s·origin, d = sd·dir (exact in f64): t = τ·sd/s.
         let sd = ray.dir.abs().max_element().pow2_recip() as f64;
         let d = ray.dir.as_dvec3() * sd;
         let o = ray.origin.as_dvec3() * self.s;
-        if !o.is_finite() {
+        if !o.is_finite() || !self.may_hit_q(o, d) {
             return None;
         }
         let k = sd / self.s;
