@@ -6,7 +6,10 @@ use lancer::accel::{Accel, AccelKind, AnyAccel, BruteForce};
 use lancer::glam::Vec3;
 use lancer::numeric::{polynomial_roots, polynomial_roots_in};
 use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
-use lancer::{Aabb, Cylinder, Hit, Hyperboloid, Paraboloid, Plane, Quadric, Ray, Shape, Sheets, TriangleMesh};
+use lancer::{
+    Aabb, ConvexPolygon, Cylinder, Disk, FillRule, Hit, Hyperboloid, Paraboloid, Plane, Polygon, Quadric, Ray, Shape,
+    Sheets, TriangleMesh,
+};
 
 /// `shapes`: a needle cylinder (radius 2.5·10⁻¹⁰, height 19) and a ray passing
 /// 5.7·10⁻⁵ from its axis, 9 units from its middle: the origin used to be moved
@@ -37,6 +40,52 @@ fn nearly_axis_aligned_plane_is_unbounded() {
     // An exactly aligned one keeps its flat box.
     let q = Plane::new(Vec3::new(2.0, 0.0, 0.0), -Vec3::X).unwrap();
     assert_eq!((q.bounds().min.x, q.bounds().max.x), (2.0, 2.0));
+}
+
+/// `shapes`: a nonzero-rule polygon of size 10⁻¹⁹ (normal (0.17, 0.02, −0.985))
+/// hit along d = (0, 0, −10⁻⁴⁵), the smallest subnormal, from 8.8·10⁻¹⁶ above
+/// it: n·d, formed in f32, was subnormal and rounded to 1.4·10⁻⁴⁵ (1.5% off), so
+/// t = 6.2·10²⁹ put the hit point 10⁻¹⁷ off the plane, 10⁵ box tolerances
+/// outside `bounds()` (and the disk, which projects that point into its plane,
+/// 20 radii from its centre, missed). The ray–plane t all planar shapes share is now formed in
+/// f64; each of them is held to it here.
+#[test]
+fn planar_hits_along_a_subnormal_direction() {
+    let n = Vec3::new(0.17115708, 0.020657321, -0.9850272).normalize();
+    let (a, b) = n.any_orthonormal_pair();
+    let (size, center) = (1e-19f32, Vec3::new(-3.2441409e-22, 7.025635e-22, 4.0000004e-22));
+    let pentagon: Vec<Vec3> = (0..5)
+        .map(|i| {
+            let angle = i as f32 * core::f32::consts::TAU / 5.0;
+            center + (a * angle.cos() + b * angle.sin()) * size
+        })
+        .collect();
+    let shapes: [(&str, Box<dyn Shape>); 5] = [
+        ("polygon (nonzero)", Box::new(Polygon::with_rule(&pentagon, FillRule::NonZero).unwrap())),
+        ("polygon (even-odd)", Box::new(Polygon::new(&pentagon).unwrap())),
+        ("convex polygon", Box::new(ConvexPolygon::new(&pentagon).unwrap())),
+        ("disk", Box::new(Disk::new(center, n, size).unwrap())),
+        ("plane", Box::new(Plane::new(center, n).unwrap())),
+    ];
+    let (n64, c64) = (n.as_dvec3(), center.as_dvec3());
+    for dz in [-1e-45f32, -3e-45, -1e-40, -1e-30] {
+        let ray = Ray::new(Vec3::new(center.x, center.y, 8.827272e-16), Vec3::new(0.0, 0.0, dz));
+        let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+        let want = n64.dot(c64 - o) / n64.dot(d);
+        for (name, shape) in &shapes {
+            let hit = shape.intersect(&ray).unwrap_or_else(|| panic!("{name}: no hit for d_z = {dz:e}"));
+            // t rounded once from an f64 quotient of well-conditioned dot products
+            // (the offset is along the normal's large component): within 2u = ε, and
+            // the plane through the rounded vertices is within u·|centre| of this one.
+            assert!(rel(hit.t, want) <= f32::EPSILON as f64, "{name}, d_z = {dz:e}: t = {:e}, want {want:e}", hit.t);
+            // So the hit point is inside the box up to the ray's rounding
+            // (4u·(|o| + |t·d|), the shape contract's tolerance).
+            let p = o + d * hit.t as f64;
+            let (lo, hi) = (shape.bounds().min.as_dvec3(), shape.bounds().max.as_dvec3());
+            let tol = 2.0 * f32::EPSILON as f64 * (o.abs().max_element() + (d * hit.t as f64).abs().max_element());
+            assert!(p.cmpge(lo - tol).all() && p.cmple(hi + tol).all(), "{name}, d_z = {dz:e}: {p} outside {lo}..{hi}");
+        }
+    }
 }
 
 /// `optics`: with negative indices (n₁ = −7.28 < n₂ = −2.47) the TIR predicate
@@ -166,6 +215,27 @@ fn root_bound_of_tiny_ratios() {
     // x⁴ − 10⁻⁴⁵: |c₀|/2 is 0 in f32, its fourth root is not.
     let r = polynomial_roots(&[-1e-45f32, 0.0, 0.0, 0.0, 1.0]);
     assert_eq!(r.len(), 2, "{r:?}");
+}
+
+/// `roots`: 10⁻⁴⁵x³ + 9.1·10⁻¹⁴x² − 359x (roots −6.5·10³¹, 0, 3.96·10¹⁵) gave
+/// [−4.3·10³¹ twice, 3.96·10¹⁵]: at the critical point −4.3·10³¹ Horner
+/// overflowed f32 and the reversed form xⁿ·r(1/x) underflowed (its value is
+/// ~10⁻⁴⁵), so p was computed as exactly 0 there — a "touching double root" —
+/// and the piece holding 0 was skipped. Values are now computed in f64, where
+/// neither can happen for f32 coefficients.
+#[test]
+fn evaluation_neither_overflows_nor_underflows() {
+    let c = [0.0f32, -359.0816, 9.0782125e-14, 1e-45];
+    let want = polynomial_roots(&c.map(|x| x as f64));
+    assert_eq!(want.len(), 3, "{want:?}");
+    for r in [polynomial_roots(&c), polynomial_roots_in(&c, f32::MIN, f32::MAX)] {
+        assert_eq!(r.len(), 3, "{r:?} vs {want:?}");
+        for (&x, &w) in r.as_slice().iter().zip(want.as_slice()) {
+            // Simple, well-separated roots: κ ≈ 1, so 2u + γ(6)·κ ≈ 1.2·10⁻⁷ (f32's u).
+            assert!(rel(x, w) <= 2.5e-7, "{r:?} vs {want:?}");
+        }
+        assert_eq!(r.as_slice()[1], 0.0);
+    }
 }
 
 /// `watertight`: with the conservative slab test a line whose only moving axes

@@ -12,13 +12,31 @@
 //!
 //! - bisection is in *ulps* ([`Real::ulp_midpoint`]), so even a bracket
 //!   [10⁻³⁰, 10³⁰] closes in at most 64 (`f64`) or 32 (`f32`) halvings;
-//! - values are computed by Horner's rule, and where that overflows, as
-//!   xⁿ·r(1/x) with r the reversed polynomial (Newton steps likewise), so the
-//!   whole `f64` range is usable (Orellana & De Michele's test set has roots of
-//!   10¹⁵⁴);
-//! - an extremum whose value is within Horner's rounding bound of zero, with no
-//!   sign change around it, is reported as a double root: within rounding the
-//!   polynomial touches zero there (a tangent ray; a double root of the test set).
+//! - values are computed by Horner's rule in the input precision, and where
+//!   that overflows, in `f64` ([`Real::Wide`]) for `f32` input; for `f64`
+//!   input, as xⁿ·r(1/x) with r the reversed polynomial (Newton steps
+//!   likewise), so the whole `f64` range is usable (Orellana & De Michele's test
+//!   set has roots of 10¹⁵⁴). Horner's error bound counts underflow: each of
+//!   the n products may lose η, half the smallest subnormal, amplified by |x|ᵏ
+//!   (k < n) later, so U(x) = 16η·max(1, |x|)ⁿ⁻¹ (twice n·η·max(1, |x|)ⁿ⁻¹ for
+//!   n ≤ 4, the rest for U's rounding) is added to it. For `f32`
+//!   input the `f64` evaluation can neither overflow nor
+//!   underflow: |Σ cᵢxⁱ| < 5·2⁶⁴⁰ ≪ 2¹⁰²⁴, and every intermediate is 0 or
+//!   ≥ 2⁻⁹⁰¹ ≫ 2⁻¹⁰²²: f32 values are multiples of 2⁻¹⁴⁹, and a step
+//!   s ↦ s·x + c takes an s that is 0 or ≥ 2⁻ᵉ (so a multiple of 2^−(e+52))
+//!   to a multiple of 2^−(e+52+149), hence 0 or at least that (the rounding is
+//!   monotone): 2⁻¹⁴⁹, 2⁻²⁹⁸ (f32·f32 is exact), 2⁻⁴⁹⁹, 2⁻⁷⁰⁰, 2⁻⁹⁰¹. So
+//!   Horner's bound holds there with no underflow term. The `f32` reversed
+//!   form, used before, underflowed where it was needed: its values are
+//!   p(x)/xⁿ, at a critical point −4.3·10³¹ of 10⁻⁴⁵x³ + 9.1·10⁻¹⁴x² − 359x
+//!   about 10⁻⁴⁵, computed as exactly 0, which read as a touching double root
+//!   and lost the root 0 (found by the `roots` fuzz target);
+//! - an extremum whose value is within Horner's rounding bound *of the input
+//!   precision* (γ(2n)·Σ|cᵢ||x|ⁱ + U(x) with the input's u) of zero, with no sign
+//!   change around it, is reported as a double root: within rounding the
+//!   polynomial touches zero there (a tangent ray; a double root of the test
+//!   set). The input precision's band, not `f64`'s: the critical point is only
+//!   as accurate as its own precision.
 //!
 //! # The guarantee
 //!
@@ -26,19 +44,27 @@
 //! [a, b] with b − a ≤ 2u·max(|a|, |b|) (or a, b adjacent floats) over which the
 //! *computed* value of the polynomial changes sign (or x̂ is where it is exactly
 //! 0), so |x̂ − x_s| ≤ 2u·|x̂| for a computed sign change x_s (u the unit
-//! roundoff). Where
-//! |p̂(x)| exceeds Horner's bound e(x) = γ(2n)·Σ|cᵢ||x|ⁱ (Higham, *Accuracy and
-//! Stability of Numerical Algorithms*, eq. 5.3) the computed sign is the exact
-//! one; so for a simple root x* of the given coefficients,
+//! roundoff of the input precision). Where |p̂(x)| exceeds Horner's bound with
+//! the underflow floor, e(x) = γ(2n)·Σ|cᵢ||x|ⁱ + U(x) (Higham, *Accuracy and
+//! Stability of Numerical Algorithms*, eq. 5.3, and U above), the computed sign
+//! is the exact one (where `f32` input fell back to `f64`, beyond `f64`'s far
+//! smaller bound); so for a simple root x* of the given coefficients,
 //!
-//! |x̂ − x*| / |x*| ≤ 2u + γ(2n)·κ(x*),  κ(x) = Σ|cᵢ||x|ⁱ / (|x|·|p′(x)|)
+//! |x̂ − x*| / |x*| ≤ 2u + γ(2n)·κ(x*) + U(x*)/(|x*|·|p′(x*)|),
+//! κ(x) = Σ|cᵢ||x|ⁱ / (|x|·|p′(x)|)
 //!
 //! to first order: two ulps plus the root's relative condition number times the
-//! evaluation's rounding — the best any method evaluating p in this precision can
-//! promise. A root is missed only when it and a neighbour are so close that the
-//! computed critical point between them falls outside them (near-double roots,
-//! i.e. within that same conditioning band). Degree ≤ 2 uses closed forms
-//! (q-form quadratic, see [`solve_quadratic`](super::solve_quadratic)).
+//! evaluation's rounding, plus the underflow floor (which matters only for
+//! polynomials whose values near x* are ~10⁻⁴⁵ in `f32`). A root is missed only
+//! when it and a neighbour are so close that the computed critical point between
+//! them falls outside them, or
+//! the extremum between them lies within the double-root band above
+//! (near-double roots, within the input precision's conditioning band). For
+//! `f64` input all this assumes no underflow: where Horner overflows and the
+//! reversed form's terms fall below 2⁻¹⁰²² (coefficients some 10³⁰⁰ apart in
+//! ratio to the root's powers) the computed sign can be lost, the same failure
+//! as `f32`'s above, with no wider type to escape to. Degree ≤ 2 uses closed
+//! forms (q-form quadratic in `f64`, see [`solve_quadratic`](super::solve_quadratic)).
 //!
 //! `tests/quartic.rs` holds both solvers to this on the 24 hard cases of Orellana
 //! & De Michele (ACM TOMS 2020, Table 1) and prints the errors reached.
@@ -233,7 +259,11 @@ impl<T: Real> Poly<T> {
         let mut c = [T::ZERO; 5];
         c[..coeffs.len()].copy_from_slice(coeffs);
         let n = coeffs.iter().rposition(|&x| x != T::ZERO)?;
-        Some(Poly { c, n })
+        Some(Poly::from_parts(c, n))
+    }
+
+    fn from_parts(c: [T; 5], n: usize) -> Poly<T> {
+        Poly { c, n }
     }
 
     /// p′, or p′/n where i·cᵢ overflows (same roots: the critical points are
@@ -251,12 +281,12 @@ impl<T: Real> Poly<T> {
                 d[i - 1] = self.c[i] * T::from_f64(i as f64 / self.n as f64);
             }
         }
-        Poly { c: d, n: self.n - 1 }
+        Poly::from_parts(d, self.n - 1)
     }
 
     /// The derivative, or the zero polynomial (n = 0, c = 0) for a constant.
     fn derivative_or_zero(&self) -> Poly<T> {
-        if self.n == 0 { Poly { c: [T::ZERO; 5], n: 0 } } else { self.derivative() }
+        if self.n == 0 { Poly::from_parts([T::ZERO; 5], 0) } else { self.derivative() }
     }
 
     fn coeffs(&self) -> &[T] {
@@ -292,79 +322,150 @@ impl<T: Real> Poly<T> {
         if b.is_finite() { b.max(T::MIN_POSITIVE) } else { T::MAX }
     }
 
-    /// (v, e): v has the sign of p(x) and e bounds the rounding error of v, both
-    /// on the same scale: p̂(x) and Horner's bound where Horner's rule stays
-    /// finite, else r̂(1/x)·sign(x)ⁿ and its bound, with r the reversed polynomial
-    /// (p(x) = xⁿ·r(1/x)).
-    #[inline]
-    fn value_and_bound(&self, x: T) -> (T, T) {
-        let v = eval_polynomial(self.coeffs(), x);
-        if v.is_finite() {
-            return (v, eval_error_bound(self.coeffs(), x));
+    /// U(x) = 16η·max(1, |x|)ⁿ⁻¹, η half the smallest subnormal of `T`: a bound
+    /// (with a factor 2 to spare for its own rounding) on what underflow can add
+    /// to Horner's error in `T`: each of the n products may lose η, amplified by
+    /// |x|ᵏ (k < n) in the later steps, n·η·max(1, |x|)ⁿ⁻¹ in all; additions
+    /// with subnormal results are exact. +∞ where the power overflows.
+    #[inline(always)]
+    fn underflow_floor(&self, x: T) -> T {
+        let m = x.abs().max(T::ONE);
+        let mut f = T::MIN_POSITIVE * T::UNIT_ROUNDOFF * T::from_f64(16.0);
+        for _ in 1..self.n {
+            f *= m;
         }
-        let y = T::ONE / x;
-        let (mut r, mut e) = (T::ZERO, T::ZERO);
-        for i in 0..=self.n {
-            r = r * y + self.c[i];
-            e = e * y.abs() + self.c[i].abs();
-        }
-        let sign = if x < T::ZERO && self.n % 2 == 1 { -T::ONE } else { T::ONE };
-        (r * sign, e * T::gamma(2 * self.n as u32 + 1))
+        f
     }
 
-    /// (v, s): v with the sign of p(x) (as in `value_and_bound`) and the Newton
-    /// step s = p(x)/p′(x).
+    /// (v, e) in [`Real::Wide`]: v has the sign of p(x), e is the band within
+    /// which an extremum's v counts as zero (a touching double root), both on the
+    /// same scale. Horner's rule in `T` where it is finite (then e is its error
+    /// bound γ(2n)·Σ|cᵢ||x|ⁱ + U(x): Higham eq. 5.3 plus underflow); otherwise
+    /// Horner's rule in `W`, and where that overflows too (`f64` input only, see
+    /// the module documentation) r(1/x)·sign(x)ⁿ with r the reversed polynomial
+    /// (p(x) = xⁿ·r(1/x)). In `W` the band stays that of `T`, γ_T(2n)·Σ|cᵢ||x|ⁱ:
+    /// what an evaluation in the input's own precision could not tell from zero
+    /// (an `f32` critical point is itself only f32-accurate, so a tangent ray's
+    /// double root is not narrowed away by the wider evaluation).
     #[inline]
-    fn value_and_step(&self, x: T) -> (T, T) {
+    fn value_and_bound(&self, x: T) -> (T::Wide, T::Wide) {
+        let v = eval_polynomial(self.coeffs(), x);
+        if v.is_finite() {
+            return (v.widen(), (eval_error_bound(self.coeffs(), x) + self.underflow_floor(x)).widen());
+        }
+        self.value_and_bound_wide(x)
+    }
+
+    /// `value_and_bound`'s evaluation in `W` (out of line: only where Horner
+    /// overflows `T`).
+    #[cold]
+    #[inline(never)]
+    fn value_and_bound_wide(&self, x: T) -> (T::Wide, T::Wide) {
+        let w = self.c.map(T::widen);
+        let c = &w[..=self.n];
+        let xw = x.widen();
+        let band = T::gamma(2 * self.n as u32).widen();
+        let v = eval_polynomial(c, xw);
+        if v.is_finite() {
+            return (v, band * magnitude_sum(c, xw));
+        }
+        let y = <T::Wide as Real>::ONE / xw;
+        let (mut r, mut e) = (<T::Wide as Real>::ZERO, <T::Wide as Real>::ZERO);
+        for &ci in c {
+            r = r * y + ci;
+            e = e * y.abs() + ci.abs();
+        }
+        let one = <T::Wide as Real>::ONE;
+        let sign = if x < T::ZERO && self.n % 2 == 1 { -one } else { one };
+        (r * sign, e * T::gamma(2 * self.n as u32 + 1).widen())
+    }
+
+    /// (v, s): v in [`Real::Wide`] with the sign of p(x) (as in
+    /// `value_and_bound`) and the Newton step s = p(x)/p′(x), rounded to `T`.
+    #[inline]
+    fn value_and_step(&self, x: T) -> (T::Wide, T) {
         let (mut p, mut d) = (T::ZERO, T::ZERO);
-        for i in (0..=self.n).rev() {
+        for &ci in self.coeffs().iter().rev() {
             d = d * x + p;
-            p = p * x + self.c[i];
+            p = p * x + ci;
         }
         if p.is_finite() && d.is_finite() {
-            return (p, p / d);
+            return (p.widen(), p / d);
+        }
+        self.value_and_step_wide(x)
+    }
+
+    /// `value_and_step`'s evaluation in `W` (out of line: only where Horner
+    /// overflows `T`).
+    #[cold]
+    #[inline(never)]
+    fn value_and_step_wide(&self, x: T) -> (T::Wide, T) {
+        let w = self.c.map(T::widen);
+        let c = &w[..=self.n];
+        let xw = x.widen();
+        let zero = <T::Wide as Real>::ZERO;
+        let (mut p, mut d) = (zero, zero);
+        for &ci in c.iter().rev() {
+            d = d * xw + p;
+            p = p * xw + ci;
+        }
+        if p.is_finite() && d.is_finite() {
+            return (p, T::narrow(p / d));
         }
         // p(x) = xⁿ·r(y), y = 1/x: p′(x) = x^(n−1)·(n·r(y) − y·r′(y)).
-        let y = T::ONE / x;
-        let (mut r, mut dr) = (T::ZERO, T::ZERO);
-        for i in 0..=self.n {
+        let y = <T::Wide as Real>::ONE / xw;
+        let (mut r, mut dr) = (zero, zero);
+        for &ci in c {
             dr = dr * y + r;
-            r = r * y + self.c[i];
+            r = r * y + ci;
         }
-        let sign = if x < T::ZERO && self.n % 2 == 1 { -T::ONE } else { T::ONE };
-        let step = x * r / (T::from_f64(self.n as f64) * r - y * dr);
-        (r * sign, step)
+        let one = <T::Wide as Real>::ONE;
+        let sign = if x < T::ZERO && self.n % 2 == 1 { -one } else { one };
+        let step = xw * r / (<T::Wide as Real>::from_f64(self.n as f64) * r - y * dr);
+        (r * sign, T::narrow(step))
     }
+}
+
+/// Σ|cᵢ||x|ⁱ (Horner's rule on the absolute values).
+#[inline(always)]
+fn magnitude_sum<T: Real>(coeffs: &[T], x: T) -> T {
+    let ax = x.abs();
+    coeffs.iter().rev().fold(T::ZERO, |acc, &c| acc * ax + c.abs())
 }
 
 /// How the refinement evaluates the polynomial: its sign with an error bound,
-/// and its sign with a Newton step.
+/// and its sign with a Newton step, the values in the precision `V`.
 trait Evaluate<T> {
-    /// (v, e): v with the sign of p(x), e a bound on v's error (same scale).
-    fn value_and_bound(&self, x: T) -> (T, T);
+    /// The type the values are computed in.
+    type V: Real;
+    /// (v, e): v with the sign of p(x), e the band within which v counts as
+    /// zero at an extremum (same scale).
+    fn value_and_bound(&self, x: T) -> (Self::V, Self::V);
     /// (v, s): v as above and the Newton step s ≈ p(x)/p′(x).
-    fn value_and_step(&self, x: T) -> (T, T);
+    fn value_and_step(&self, x: T) -> (Self::V, T);
 }
 
 impl<T: Real> Evaluate<T> for Poly<T> {
+    type V = T::Wide;
     #[inline]
-    fn value_and_bound(&self, x: T) -> (T, T) {
+    fn value_and_bound(&self, x: T) -> (T::Wide, T::Wide) {
         Poly::value_and_bound(self, x)
     }
     #[inline]
-    fn value_and_step(&self, x: T) -> (T, T) {
+    fn value_and_step(&self, x: T) -> (T::Wide, T) {
         Poly::value_and_step(self, x)
     }
 }
 
 /// A caller's accurate evaluation of p, with the derivative from the
 /// coefficients for the Newton steps.
-struct Oracle<T, F> {
+struct Oracle<T: Real, F> {
     d: Poly<T>,
     f: F,
 }
 
 impl<T: Real, F: Fn(T) -> (T, T)> Evaluate<T> for Oracle<T, F> {
+    type V = T;
     #[inline]
     fn value_and_bound(&self, x: T) -> (T, T) {
         (self.f)(x)
@@ -406,7 +507,8 @@ fn roots_rec<T: Real, E: Evaluate<T>>(p: &Poly<T>, ev: &E, lo: T, hi: T, out: &m
             }
             xs[k] = hi;
             k += 1;
-            let mut vs = [(T::ZERO, T::ZERO); 6];
+            let zero = <E::V as Real>::ZERO;
+            let mut vs = [(zero, zero); 6];
             for i in 0..k {
                 vs[i] = ev.value_and_bound(xs[i]);
             }
@@ -417,9 +519,9 @@ fn roots_rec<T: Real, E: Evaluate<T>>(p: &Poly<T>, ev: &E, lo: T, hi: T, out: &m
                 // change around it: a double root (p touches zero there).
                 let touches = i > 0 && i + 1 < k && {
                     let (yl, yr) = (vs[i - 1].0, vs[i + 1].0);
-                    y0.abs() <= e0 && same_sign(yl, yr) && (y0 == T::ZERO || same_sign(yl, y0))
+                    y0.abs() <= e0 && same_sign(yl, yr) && (y0 == zero || same_sign(yl, y0))
                 };
-                if y0 == T::ZERO {
+                if y0 == zero {
                     if last_end_root != Some(x0) {
                         out.push(x0);
                         if touches {
@@ -435,7 +537,7 @@ fn roots_rec<T: Real, E: Evaluate<T>>(p: &Poly<T>, ev: &E, lo: T, hi: T, out: &m
                 }
                 if i + 1 < k {
                     let y1 = vs[i + 1].0;
-                    if y1 != T::ZERO && !same_sign(y0, y1) {
+                    if y1 != zero && !same_sign(y0, y1) {
                         out.push(refine(ev, x0, xs[i + 1], y0, y1));
                     }
                 }
@@ -454,18 +556,19 @@ fn same_sign<T: Real>(a: T, b: T) -> bool {
 /// Newton's method inside the bracket, bisection (in ulps) whenever a step leaves
 /// it or converges only linearly, until the bracket is at most 2u·|x| wide (adjacent
 /// floats, or one float between); then the end of smaller |p̂|.
-fn refine<T: Real, E: Evaluate<T>>(p: &E, mut a: T, mut b: T, mut va: T, mut vb: T) -> T {
+fn refine<T: Real, E: Evaluate<T>>(p: &E, mut a: T, mut b: T, mut va: E::V, mut vb: E::V) -> T {
     let two_u = T::UNIT_ROUNDOFF * T::from_f64(2.0);
-    let a_negative = va < T::ZERO;
+    let zero = <E::V as Real>::ZERO;
+    let a_negative = va < zero;
     let closed = |a: T, b: T| b - a <= two_u * a.abs().max(b.abs()) || a.next_up() >= b;
     let mut x = T::ulp_midpoint(a, b);
     let mut last_step = b - a;
     for _ in 0..MAX_ITERATIONS {
         let (v, step) = p.value_and_step(x);
-        if v == T::ZERO {
+        if v == zero {
             return x;
         }
-        if (v < T::ZERO) == a_negative {
+        if (v < zero) == a_negative {
             (a, va) = (x, v);
         } else {
             (b, vb) = (x, v);
@@ -484,10 +587,10 @@ fn refine<T: Real, E: Evaluate<T>>(p: &E, mut a: T, mut b: T, mut va: T, mut vb:
                 // Converged by Newton: close the bracket by probing one tolerance
                 // beyond xn, on the side where the root is.
                 let (vn, _) = p.value_and_step(xn);
-                if vn == T::ZERO {
+                if vn == zero {
                     return xn;
                 }
-                let root_above = (vn < T::ZERO) == a_negative;
+                let root_above = (vn < zero) == a_negative;
                 if root_above {
                     (a, va) = (xn, vn);
                 } else {

@@ -38,6 +38,23 @@ pub trait Real:
     /// The number of significand bits (24, 53).
     const MANTISSA_DIGITS: u32;
 
+    /// The precision the bracketed root solver evaluates polynomials of `Self`
+    /// coefficients in where Horner's rule overflows `Self`: `f64` for both.
+    /// For `f32` input a degree ≤ 4 Horner evaluation in `f64` neither
+    /// overflows nor underflows (see `polynomial_roots`).
+    type Wide: Real;
+
+    /// `self` in [`Real::Wide`] (exact).
+    #[inline(always)]
+    fn widen(self) -> Self::Wide {
+        Self::Wide::from_f64(self.to_f64())
+    }
+    /// The nearest `Self` to a [`Real::Wide`] value.
+    #[inline(always)]
+    fn narrow(w: Self::Wide) -> Self {
+        Self::from_f64(w.to_f64())
+    }
+
     /// The nearest value to `x`.
     fn from_f64(x: f64) -> Self;
     /// The value as an `f64` (exact).
@@ -98,6 +115,7 @@ macro_rules! real_impl {
             const MIN_POSITIVE: Self = <$t>::MIN_POSITIVE;
             const INFINITY: Self = <$t>::INFINITY;
             const MANTISSA_DIGITS: u32 = <$t>::MANTISSA_DIGITS;
+            type Wide = f64;
 
             #[inline(always)]
             fn from_f64(x: f64) -> Self {

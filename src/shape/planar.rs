@@ -8,15 +8,36 @@ use glam::{Vec2, Vec3};
 /// `normal` (any length), if it lies in the ray's interval. A ray parallel to the
 /// plane (n·d = 0) misses, even when it lies in it: a plane seen edge-on has no area.
 ///
-/// t = n·(p₀ − o) / n·d, with p₀ − o formed first: exact by Sterbenz's lemma when
-/// the origin is close to p₀, which is where the relative error of t matters.
+/// t = n·(p₀ − o) / n·d. In f32 (p₀ − o formed first: exact by Sterbenz's
+/// lemma when the origin is close to p₀, which is where the relative error of t
+/// matters) whenever both dot products come out in [2⁻¹⁰⁰, f32::MAX]: each
+/// product that underflows loses at most 2⁻¹⁵⁰ (three: under 2⁻²⁴u of such a sum), so
+/// the usual γ(3)-relative bound of the dot products holds. Otherwise (a
+/// subnormal-sized direction or offset, or an overflow) in f64, where the
+/// products of f32 factors are exact and neither overflow nor underflow, rounded
+/// once to f32. In f32 alone a direction of subnormal size made n·d subnormal,
+/// with few or no significant bits: d = (0, 0, −10⁻⁴⁵) against n_z = −0.985 gave
+/// n·d = 1.4·10⁻⁴⁵ (1.5% off), so t = 6.2·10²⁹ put a polygon of size 10⁻¹⁹'s hit
+/// point 10⁻¹⁷ off its plane (found by the `shapes` fuzz target).
 #[inline(always)]
 pub(crate) fn ray_plane_t(ray: &Ray, point: Vec3, normal: Vec3) -> Option<f32> {
-    let denom = normal.dot(ray.dir);
-    if denom == 0.0 || !ray.is_valid() {
+    if !ray.is_valid() {
         return None;
     }
-    let t = normal.dot(point - ray.origin) / denom;
+    // 2⁻¹⁰⁰: see above.
+    const SAFE: core::ops::RangeInclusive<f32> = 7.888_609e-31..=f32::MAX;
+    let denom = normal.dot(ray.dir);
+    let num = normal.dot(point - ray.origin);
+    let t = if SAFE.contains(&denom.abs()) && SAFE.contains(&num.abs()) {
+        num / denom
+    } else {
+        let n = normal.as_dvec3();
+        let denom = n.dot(ray.dir.as_dvec3());
+        if denom == 0.0 {
+            return None;
+        }
+        (n.dot(point.as_dvec3() - ray.origin.as_dvec3()) / denom) as f32
+    };
     ray.contains(t).then_some(t)
 }
 
