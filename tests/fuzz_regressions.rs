@@ -238,6 +238,19 @@ fn evaluation_neither_overflows_nor_underflows() {
     }
 }
 
+/// `roots`: −2.9·10³⁸ − 1.1·10²⁸x − 7.9·10¹⁶x² + 1.5·10⁶x³ (one real root,
+/// 1.25·10¹¹) gave a double root at the critical point −3.6·10¹⁰ too, where
+/// p = −5.2·10³⁷: Horner's bound Σ|cᵢ||x|ⁱ = 8.7·10³⁸ overflowed f32 there, and
+/// |p̂| ≤ ∞ read as touching zero. The bound is now summed in f64.
+#[test]
+fn error_bound_overflow_is_no_double_root() {
+    let c = [-2.9240262e38f32, -1.1454564e28, -7.879497e16, 1505888.6];
+    let want = polynomial_roots(&c.map(|x| x as f64));
+    assert_eq!(want.len(), 1, "{want:?}");
+    let r = polynomial_roots(&c);
+    assert!(r.len() == 1 && rel(r.as_slice()[0], want.as_slice()[0]) <= 2.5e-7, "{r:?} vs {want:?}");
+}
+
 /// `watertight`: with the conservative slab test a line whose only moving axes
 /// have directions below 10⁻³⁰ (and t_min = −∞) enters the grid's box at
 /// t = −∞; the grid then took its start cell from the point at −∞ (NaN) and

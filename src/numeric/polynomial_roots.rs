@@ -351,7 +351,13 @@ impl<T: Real> Poly<T> {
     fn value_and_bound(&self, x: T) -> (T::Wide, T::Wide) {
         let v = eval_polynomial(self.coeffs(), x);
         if v.is_finite() {
-            return (v.widen(), (eval_error_bound(self.coeffs(), x) + self.underflow_floor(x)).widen());
+            // The bound in `W`: in `T` its sum Σ|cᵢ||x|ⁱ can overflow where p̂
+            // does not (p̂ = −5.2·10³⁷ at x = −3.6·10¹⁰ of −2.9·10³⁸ − 1.1·10²⁸x
+            // − 7.9·10¹⁶x² + 1.5·10⁶x³, Σ = 8.7·10³⁸), and an infinite band
+            // made that point a touching double root (`roots` fuzz target).
+            let (c, xw) = (self.c.map(T::widen), x.widen());
+            let e = T::gamma(2 * self.n as u32).widen() * magnitude_sum(&c[..=self.n], xw);
+            return (v.widen(), e + self.underflow_floor(x).widen());
         }
         self.value_and_bound_wide(x)
     }
