@@ -414,3 +414,56 @@ fn quadric_clipped_to_a_huge_box() {
     // The ellipsoid's z half-extent is ~10⁻⁸: so are the bounds.
     assert!(q.bounds().max.z < 1e-6, "{:?}", q.bounds());
 }
+
+/// `shapes` (found after the f64 kernel): a general quadric whose centre
+/// −½A⁻¹b lies far outside its clip box (y = −10¹⁶ for a box in y ∈ [0, 1.3·10⁴];
+/// 10³⁴ for one at 10¹⁹, A nearly singular) was expanded about that centre, and
+/// the origin shift toward it moved along the ray by as much: σ ≈ −τ_c
+/// cancelled, and hits were reported 28 and 1.8·10⁵ tolerances outside the
+/// bounds. The centre is now clamped into the clip box.
+#[test]
+fn quadric_centre_outside_its_clip_box() {
+    let cases = [
+        (
+            [
+                -5.55078125,
+                5.0927734375,
+                7.829345703125,
+                0.0,
+                0.0,
+                0.0,
+                3.068359375,
+                1.0148925257075917e17,
+                0.0,
+                4.23291015625,
+            ],
+            Aabb::new(Vec3::new(-2410.5586, 0.0, -6329.9814), Vec3::new(13512.359, 13414.184, 13512.359)),
+            Ray::new(Vec3::new(0.0, 120801.29, 104644.38), Vec3::new(0.0, -1.2235669e-20, -1.0837128e-20)),
+        ),
+        (
+            [
+                0.0,
+                0.0,
+                -3.081298978832777e-24,
+                -6.199951171875,
+                -6.902099609375,
+                3.943115234375,
+                2.0498046875,
+                -6.13720703125,
+                -6.114990515056029e34,
+                -6.880859375,
+            ],
+            Aabb::new(Vec3::new(-6.9021e18, -2.2966678e-28, -80089470000000.0), Vec3::ZERO),
+            Ray::new(
+                Vec3::new(-4.416634e19, 2.9295392e19, -4.7492785e19),
+                Vec3::new(7584291500000.0, -5457036000000.0, 8846771000000.0),
+            ),
+        ),
+    ];
+    for (k, clip, ray) in cases {
+        let q = Quadric::new(k, Some(clip)).unwrap();
+        if let Some(hit) = q.intersect(&ray) {
+            assert!(box_excess(&q, &ray, hit.t) <= 4.0, "{hit:?} outside {:?}", q.bounds());
+        }
+    }
+}

@@ -111,8 +111,14 @@ impl Quadric {
         let centre = (amax > 0.0 && det.abs() > 1e-12 * amax * amax * amax)
             .then(|| a.inverse() * (b * -0.5))
             .filter(|m| m.is_finite() && m.abs().max_element() < f32::MAX as f64 / 4.0);
+        // With a clip box, the centre is clamped into it: every hit lies in the
+        // box, so the kernel's δ stays within its diagonal (a near-singular A
+        // put −½A⁻¹b 10³⁷ away from a clip box at 10¹⁹, and the origin shift
+        // toward it cancelled σ ≈ −τ_c of that size: hits 10¹⁷ outside the
+        // box; found by the `shapes` fuzz target).
         let m32 = match (centre, clip) {
-            (Some(m), _) => m.as_vec3(),
+            (Some(m), Some(bx)) => m.as_vec3().clamp(bx.min, bx.max),
+            (Some(m), None) => m.as_vec3(),
             (None, Some(bx)) => bx.center(),
             (None, None) => Vec3::ZERO,
         };
