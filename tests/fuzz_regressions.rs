@@ -88,6 +88,24 @@ fn planar_hits_along_a_subnormal_direction() {
     }
 }
 
+/// `shapes`: a disk whose stored unit normal has a component that rounds to
+/// exactly 1 (n = (0, 2.4·10⁻⁴, 1)) got the half extent r·√(1 − n_z²) = 0 along
+/// z, a flat box, though it is tilted: hit points 12 box tolerances outside it.
+#[test]
+fn nearly_axis_aligned_disk_has_a_thick_box() {
+    let d = Disk::new(Vec3::new(2.5543965e-9, 0.0, 0.0006670791), Vec3::new(0.0, 0.00024414063, 1.0), 0.013).unwrap();
+    let b = d.bounds();
+    // The rim reaches r·|n_y| = 3.2·10⁻⁶ above and below the centre along z.
+    let reach = 0.013 * 0.00024414063f64;
+    assert!((b.max.z - b.min.z) as f64 >= 2.0 * reach * (1.0 - 1e-6), "{b:?}");
+    // A ray hitting near the rim (3.1·10⁻⁶ below the centre): its hit point is
+    // inside the box up to the contract's 4u·(|o| + |t·d|) ≈ 4.8·10⁻⁷.
+    let ray = Ray::new(Vec3::new(0.0, -0.0129, 1.0), Vec3::new(0.0, 0.0, -1.0));
+    let hit = d.intersect(&ray).expect("hits near the rim");
+    let (p, tol) = (ray.at(hit.t), 4.0 * 2.0 * f32::EPSILON / 2.0);
+    assert!(p.cmpge(b.min - tol).all() && p.cmple(b.max + tol).all(), "{p:?} outside {b:?}");
+}
+
 /// `optics`: with negative indices (n₁ = −7.28 < n₂ = −2.47) the TIR predicate
 /// held and refract gave no ray, but Schlick's form (which tests TIR only for
 /// n₁ > n₂) returned 0.24. Invalid indices now reflect everything in both forms.

@@ -2,7 +2,7 @@
 
 use super::Shape;
 use super::planar::{planar_spawn_error, ray_plane_t};
-use crate::float::{atan2, sqrt};
+use crate::float::atan2;
 use crate::{Aabb, Hit, Ray};
 use glam::Vec3;
 
@@ -26,10 +26,18 @@ impl Disk {
         (center.is_finite() && radius.is_finite() && radius > 0.0).then_some(Disk { center, normal, radius })
     }
 
-    /// Half the disk's extent along each axis: r·√(1 − n_a²).
+    /// Half the disk's extent along each axis: r·|n × e_a|/|n| = r·√((n_b² + n_c²)/|n|²),
+    /// in f64. Not r·√(1 − n_a²): where n_a rounds to 1 (n = (0, 2.4·10⁻⁴, 1)
+    /// as stored) that cancels to 0 and gave a flat box although the disk is
+    /// tilted: hits 12 to 77 box tolerances outside it (`shapes` fuzz target).
     fn half_extent(&self) -> Vec3 {
-        let n2 = self.normal * self.normal;
-        Vec3::new(sqrt((1.0 - n2.x).max(0.0)), sqrt((1.0 - n2.y).max(0.0)), sqrt((1.0 - n2.z).max(0.0))) * self.radius
+        let n = self.normal.as_dvec3();
+        let n2 = n * n;
+        let len2 = n2.x + n2.y + n2.z;
+        let e = glam::DVec3::new(n2.y + n2.z, n2.z + n2.x, n2.x + n2.y) / len2;
+        (glam::DVec3::new(crate::float::sqrt_f64(e.x), crate::float::sqrt_f64(e.y), crate::float::sqrt_f64(e.z))
+            * self.radius as f64)
+            .as_vec3()
     }
 
     fn hit_t(&self, ray: &Ray) -> Option<(f32, Vec3)> {
