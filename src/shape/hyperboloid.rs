@@ -77,15 +77,29 @@ impl Hyperboloid {
         self.kernel.may_hit(ray)
     }
 
-    /// The analytic normal at a point of the surface, from its height and angle
-    /// only: ρ = a·√(±1 + y²/c²), n ∝ (ρ cos φ, −(a²/c²)·y, ρ sin φ).
+    /// The analytic normal at a point of the surface, n ∝ (ρ cos φ, −(a²/c²)·y,
+    /// ρ sin φ), from the surface's chart that is well conditioned there (f64):
+    /// the height chart ρ = a·√(±1 + y²/c²) with φ the point's angle, except
+    /// near a two-sheet vertex (ρ < a), where √(y²/c² − 1) cancels (a point
+    /// 10⁻⁴ of c above the vertex gave a normal 2.5× the tolerance off): there
+    /// the radius chart y = ±c·√(1 + ρ²/a²) with the point's own (x, z).
     pub fn analytic_normal(&self, p: Vec3) -> Vec3 {
-        let phi = crate::float::atan2(p.z, p.x);
-        let k = self.a / self.c;
-        let one = if self.sheets == Sheets::One { 1.0 } else { -1.0 };
-        let rho = self.a * crate::float::sqrt((one + (p.y / self.c) * (p.y / self.c)).max(0.0));
-        let n = Vec3::new(rho * crate::float::cos(phi), -k * k * p.y, rho * crate::float::sin(phi));
-        super::normal_from_gradient(n).unwrap_or(Vec3::Y)
+        use crate::float::sqrt_f64;
+        let (a, c) = (self.a as f64, self.c as f64);
+        let q = p.as_dvec3();
+        let k2 = (a / c) * (a / c);
+        let rho_p = sqrt_f64(q.x * q.x + q.z * q.z);
+        let n = if self.sheets == Sheets::Two && rho_p < a {
+            let y = c * sqrt_f64(1.0 + (rho_p / a) * (rho_p / a));
+            glam::DVec3::new(q.x, -k2 * y.copysign(q.y), q.z)
+        } else {
+            // cos φ, sin φ of the point's angle (φ = 0 on the axis).
+            let (cos, sin) = if rho_p > 0.0 { (q.x / rho_p, q.z / rho_p) } else { (1.0, 0.0) };
+            let one = if self.sheets == Sheets::One { 1.0 } else { -1.0 };
+            let rho = a * sqrt_f64((one + (q.y / c) * (q.y / c)).max(0.0));
+            glam::DVec3::new(rho * cos, -k2 * q.y, rho * sin)
+        };
+        n.try_normalize().map_or(Vec3::Y, |n| n.as_vec3())
     }
 }
 
