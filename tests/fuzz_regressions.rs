@@ -485,3 +485,19 @@ fn quadric_centre_outside_its_clip_box() {
         }
     }
 }
+
+/// `shapes` fuzz target: a mesh at scale 10⁻²⁹ with per-vertex normals of that
+/// size gave a shading normal of length 1 − 1.7·10⁻⁴ (interpolated and
+/// normalised in f32, where their squares underflow). Now in f64: unit within 2u.
+#[test]
+fn tiny_vertex_normals_interpolate_to_unit_shading_normals() {
+    let s = 3e-21f32; // squares ~10⁻⁴¹: subnormal in f32, a few bits left
+    // A unit triangle (the normals' magnitude is what matters).
+    let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+    let mesh = TriangleMesh::new(positions, vec![[0, 1, 2]]).unwrap();
+    let mesh = mesh.with_normals(vec![Vec3::new(0.0, -s, -s), Vec3::new(-1e-3 * s, -s, -s), Vec3::Z * s]).unwrap();
+    let ray = Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z);
+    let hit = mesh.intersect(&ray).expect("the triangle");
+    let n = mesh.shading_normal(&hit);
+    assert!((n.as_dvec3().length() - 1.0).abs() <= 2.0 * f64::from(f32::EPSILON), "{n}");
+}

@@ -205,8 +205,13 @@ impl Shape for TriangleMesh {
     fn shading_normal(&self, hit: &Hit) -> Vec3 {
         let Some(normals) = &self.normals else { return hit.normal };
         let Some(&[a, b, c]) = self.indices.get(hit.prim as usize) else { return hit.normal };
-        let n = normals[a as usize] * (1.0 - hit.u - hit.v) + normals[b as usize] * hit.u + normals[c as usize] * hit.v;
-        n.try_normalize().unwrap_or(hit.normal)
+        // In f64: f32 vertex normals of any magnitude (10⁻³⁰ was fuzzed) square
+        // and sum there without underflow, so the result is unit within 2u.
+        let (u, v) = (hit.u as f64, hit.v as f64);
+        let n = normals[a as usize].as_dvec3() * (1.0 - u - v)
+            + normals[b as usize].as_dvec3() * u
+            + normals[c as usize].as_dvec3() * v;
+        n.try_normalize().map_or(hit.normal, |n| n.as_vec3())
     }
 
     fn primitive_count(&self) -> u32 {
