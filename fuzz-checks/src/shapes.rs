@@ -88,6 +88,8 @@ pub fn subject(u: &mut Unstructured) -> Result<Option<Subject>> {
     let scale = if u.ratio(1u8, 4u8)? { magnitude(u, 30)? } else { magnitude(u, 3)? };
     let center = if u.ratio(1u8, 2u8)? { Vec3::ZERO } else { moderate_vec3(u)? * scale * magnitude(u, 3)? };
     let mut barycentric = false;
+    // Inputs the name must carry for triage beyond kind, scale and centre.
+    let mut detail = String::new();
     let shape: Option<Box<dyn Shape>> = match kind {
         0 => Sphere::new(point(u, center, scale)?, param(u, scale)?).map(|s| Box::new(s) as _),
         1 => Plane::new(point(u, center, scale)?, wild_vec3(u)?).map(|s| Box::new(s) as _),
@@ -119,6 +121,7 @@ pub fn subject(u: &mut Unstructured) -> Result<Option<Subject>> {
             }
             let finite = positions.iter().all(|p| p.is_finite());
             let in_range = indices.iter().flatten().all(|&i| (i as usize) < nv);
+            detail = format!(", positions {positions:?}, triangles {indices:?}");
             match TriangleMesh::new(positions, indices) {
                 Ok(mesh) => {
                     assert!(finite && in_range, "a mesh with NaN/inf vertices or bad indices was accepted");
@@ -176,7 +179,7 @@ pub fn subject(u: &mut Unstructured) -> Result<Option<Subject>> {
         }
     };
     let Some(shape) = shape else { return Ok(None) };
-    let name = format!("{} (scale {scale:e}, centre {center})", KINDS[kind]);
+    let name = format!("{} (scale {scale:e}, centre {center}{detail})", KINDS[kind]);
     // Half the time under a transform: a composed scale/rotate/translate, or any
     // 3×4 matrix.
     if u.arbitrary()? {
