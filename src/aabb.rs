@@ -7,7 +7,7 @@
 
 use crate::numeric::gamma;
 use crate::ray::Ray;
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, DVec3, Vec3};
 
 /// An axis-aligned box `[min, max]`. The empty box has `min = +∞`, `max = −∞`, so
 /// that union and growth need no special case.
@@ -25,9 +25,30 @@ impl Default for Aabb {
     }
 }
 
+/// The largest f32 ≤ x (an f64 bound rounded down to f32).
+pub(crate) fn round_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f as f64 > x { f.next_down() } else { f }
+}
+
+/// The smallest f32 ≥ x (an f64 bound rounded up to f32).
+pub(crate) fn round_up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x { f.next_up() } else { f }
+}
+
 impl Aabb {
     /// The empty box: the identity of [`Aabb::union`].
     pub const EMPTY: Aabb = Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+
+    /// The smallest f32 box containing the f64 box [lo, hi]: each bound rounded
+    /// outwards, so the box is conservative.
+    pub(crate) fn around_f64(lo: DVec3, hi: DVec3) -> Aabb {
+        Aabb {
+            min: Vec3::new(round_down(lo.x), round_down(lo.y), round_down(lo.z)),
+            max: Vec3::new(round_up(hi.x), round_up(hi.y), round_up(hi.z)),
+        }
+    }
 
     /// The box of all space.
     pub const INFINITE: Aabb = Aabb { min: Vec3::NEG_INFINITY, max: Vec3::INFINITY };

@@ -74,7 +74,7 @@ pub(crate) fn clip_triangle(tri: [Vec3; 3], clip: &Aabb) -> Aabb {
     if !(acc.lo.cmple(acc.hi).all()) {
         return Aabb::EMPTY;
     }
-    Aabb { min: acc.lo.to_array().map(down).into(), max: acc.hi.to_array().map(up).into() }.intersection(b)
+    Aabb::around_f64(acc.lo, acc.hi).intersection(b)
 }
 
 /// The running box of the polygon's vertices.
@@ -88,18 +88,6 @@ impl Acc {
         self.lo = self.lo.min(p - pad);
         self.hi = self.hi.max(p + pad);
     }
-}
-
-/// The largest f32 ≤ x.
-pub(crate) fn down(x: f64) -> f32 {
-    let f = x as f32;
-    if f as f64 > x { f.next_down() } else { f }
-}
-
-/// The smallest f32 ≥ x.
-pub(crate) fn up(x: f64) -> f32 {
-    let f = x as f32;
-    if (f as f64) < x { f.next_up() } else { f }
 }
 
 /// 2D cross product of (p − o) and (q − o), with a bound on its rounding error:

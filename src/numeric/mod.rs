@@ -16,5 +16,5 @@ pub use polynomial_roots::{
     Roots, eval_error_bound, eval_polynomial, polynomial_roots, polynomial_roots_in, polynomial_roots_in_with,
 };
 pub use products::{difference_of_products, sum_of_products, two_product};
-pub use quadratic::{solve_quadratic, solve_quadratic_half_b};
+pub use quadratic::{solve_quadratic, solve_quadratic_half_b, solve_quadratic_half_b_f64};
 pub use real::Real;

@@ -68,6 +68,35 @@ pub fn solve_quadratic_half_b(a: f32, half_b: f32, c: f32) -> Option<(f32, f32)>
     order(q, a, c)
 }
 
+/// [`solve_quadratic_half_b`] in f64: a·t² + 2·h·t + c = 0, q-form roots,
+/// ordered; a linear equation's single root twice; `None` for a negative or
+/// non-finite discriminant or no isolated root. For coefficients formed in f64
+/// from f32 data (the f64 quadric kernels): there h² − a·c needs no Kahan
+/// difference, its rounding being 2⁻²⁹ of the f32 result's.
+#[inline(always)]
+pub fn solve_quadratic_half_b_f64(a: f64, h: f64, c: f64) -> Option<(f64, f64)> {
+    if !(a.is_finite() && h.is_finite() && c.is_finite()) {
+        return None;
+    }
+    if a == 0.0 {
+        if h == 0.0 {
+            return None;
+        }
+        let t = -c / (2.0 * h);
+        return Some((t, t));
+    }
+    let discrim = h * h - a * c;
+    if !(discrim >= 0.0) || !discrim.is_finite() {
+        return None;
+    }
+    let q = -(h + crate::float::sqrt_f64(discrim).copysign(h));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (q / a, c / q);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
 /// Roots q/a and c/q, ordered. `q == 0` only when b = 0 and Δ = 0, i.e. c = 0:
 /// the double root 0.
 #[inline(always)]

@@ -49,7 +49,7 @@
 //! side or a cap accepts near a rim is lost to it (but on the flat shapes).
 
 use super::bounding_sphere::BoundingSphere;
-use crate::numeric::Real;
+use crate::numeric::{Real, solve_quadratic_half_b_f64};
 use crate::{Aabb, Ray};
 use glam::{DVec3, Vec3};
 
@@ -101,23 +101,6 @@ pub(crate) struct AxialHit {
     pub t: f32,
     pub prim: u32,
     pub q: DVec3,
-}
-
-/// The f32 at or below x.
-fn down(x: f64) -> f32 {
-    let y = x as f32;
-    if y as f64 > x { y.next_down() } else { y }
-}
-
-/// The f32 at or above x.
-fn up(x: f64) -> f32 {
-    let y = x as f32;
-    if (y as f64) < x { y.next_up() } else { y }
-}
-
-/// The f32 box at or around an f64 box (rounded outwards).
-fn outward(lo: DVec3, hi: DVec3) -> Aabb {
-    Aabb { min: Vec3::new(down(lo.x), down(lo.y), down(lo.z)), max: Vec3::new(up(hi.x), up(hi.y), up(hi.z)) }
 }
 
 impl Axial {
@@ -172,7 +155,7 @@ impl Axial {
         let (q_lo, q_hi) = (DVec3::new(-rho_max, ylo, -rho_max), DVec3::new(rho_max, yhi, rho_max));
         let (axis_lo, axis_hi) = (ylo, yhi);
         let center = if q_lo.is_finite() && q_hi.is_finite() { (q_lo + q_hi) * 0.5 } else { DVec3::ZERO };
-        let reject = BoundingSphere::around(&outward(q_lo, q_hi));
+        let reject = BoundingSphere::around(&Aabb::around_f64(q_lo, q_hi));
         // Object-space bounds: the q box unscaled (exact in f64), padded by 16u
         // of its size and position (the hit points' rounding, as the sphere's
         // box), rounded outwards; the finite axes only of an unbounded box.
@@ -184,7 +167,7 @@ impl Axial {
                 hi[axis] += pad;
             }
         }
-        let bounds = outward(lo, hi);
+        let bounds = Aabb::around_f64(lo, hi);
         Some(Axial {
             s: s as f32,
             alpha: a,
@@ -281,7 +264,9 @@ impl Axial {
     #[inline]
     pub fn value_error_q(&self, q: Vec3) -> f32 {
         let q = q.as_dvec3();
-        up(crate::numeric::UNIT_ROUNDOFF as f64 * self.value_q_f64(q).abs() + self.value_error_q_f64(q))
+        crate::aabb::round_up(
+            crate::numeric::UNIT_ROUNDOFF as f64 * self.value_q_f64(q).abs() + self.value_error_q_f64(q),
+        )
     }
 
     /// γ₆₄(5) of the sum of the magnitudes of F's terms (the f64 evaluation).
@@ -350,7 +335,7 @@ impl Axial {
         let a = d.x * d.x + d.z * d.z - al * d.y * d.y;
         let h = o.x * d.x + o.z * d.z - al * o.y * d.y - 0.5 * be * d.y;
         let c = self.value_q_f64(o);
-        if let Some((s0, s1)) = solve_half_b(a, h, c) {
+        if let Some((s0, s1)) = solve_quadratic_half_b_f64(a, h, c) {
             for sigma in [s0, s1] {
                 let q = o + d * sigma;
                 // Rounding of q = o + d·σ (and of o's shift) per coordinate.
@@ -380,33 +365,6 @@ impl Axial {
         }
         best
     }
-}
-
-/// The real roots of a·σ² + 2h·σ + c = 0 in f64 (q-form), ordered; a linear
-/// equation's single root twice; `None` for a negative or non-finite
-/// discriminant or no isolated root.
-#[inline(always)]
-fn solve_half_b(a: f64, h: f64, c: f64) -> Option<(f64, f64)> {
-    if !(a.is_finite() && h.is_finite() && c.is_finite()) {
-        return None;
-    }
-    if a == 0.0 {
-        if h == 0.0 {
-            return None;
-        }
-        let t = -c / (2.0 * h);
-        return Some((t, t));
-    }
-    let discrim = h * h - a * c;
-    if !(discrim >= 0.0) || !discrim.is_finite() {
-        return None;
-    }
-    let q = -(h + crate::float::sqrt_f64(discrim).copysign(h));
-    if q == 0.0 {
-        return Some((0.0, 0.0));
-    }
-    let (t0, t1) = (q / a, c / q);
-    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
 }
 
 impl Axial {

@@ -3,7 +3,7 @@
 use super::Shape;
 use super::bounding_sphere::BoundingSphere;
 use super::implicit::{Implicit, normal_from_gradient, normal_from_gradient_f64};
-use crate::numeric::Real;
+use crate::numeric::{Real, solve_quadratic_half_b_f64};
 use crate::{Aabb, Hit, Ray};
 use glam::{DMat3, DVec3, Vec3};
 
@@ -174,11 +174,11 @@ impl Quadric {
             Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
                 let (lo, hi) = (lo / s, hi / s);
                 let pad = (hi - lo + lo.abs().max(hi.abs())) * (16.0 * f32::EPSILON as f64);
-                outward(lo - pad, hi + pad)
+                Aabb::around_f64(lo - pad, hi + pad)
             }
             Some(_) => Aabb::INFINITE,
         };
-        let reject = q_box.and_then(|(lo, hi)| BoundingSphere::around(&outward(lo, hi)));
+        let reject = q_box.and_then(|(lo, hi)| BoundingSphere::around(&Aabb::around_f64(lo, hi)));
         let (box_lo, box_hi) = if bounds.is_empty() {
             (DVec3::INFINITY, DVec3::NEG_INFINITY)
         } else {
@@ -245,7 +245,7 @@ impl Quadric {
         let a = d.dot(ad);
         let h = o.dot(ad) + 0.5 * self.b.dot(d);
         let c = self.g(o);
-        let (s0, s1) = solve_half_b(a, h, c)?;
+        let (s0, s1) = solve_quadratic_half_b_f64(a, h, c)?;
         for sigma in [s0, s1] {
             let t = ((tc + sigma) * k) as f32;
             if !ray.contains(t) {
@@ -265,50 +265,6 @@ impl Quadric {
         }
         None
     }
-}
-
-/// The real roots of a·σ² + 2h·σ + c = 0 in f64 (q-form), ordered; a linear
-/// equation's single root twice; `None` for a negative or non-finite
-/// discriminant or no isolated root.
-#[inline(always)]
-fn solve_half_b(a: f64, h: f64, c: f64) -> Option<(f64, f64)> {
-    if !(a.is_finite() && h.is_finite() && c.is_finite()) {
-        return None;
-    }
-    if a == 0.0 {
-        if h == 0.0 {
-            return None;
-        }
-        let t = -c / (2.0 * h);
-        return Some((t, t));
-    }
-    let discrim = h * h - a * c;
-    if !(discrim >= 0.0) || !discrim.is_finite() {
-        return None;
-    }
-    let q = -(h + crate::float::sqrt_f64(discrim).copysign(h));
-    if q == 0.0 {
-        return Some((0.0, 0.0));
-    }
-    let (t0, t1) = (q / a, c / q);
-    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
-}
-
-/// The f32 at or below x.
-fn down(x: f64) -> f32 {
-    let y = x as f32;
-    if y as f64 > x { y.next_down() } else { y }
-}
-
-/// The f32 at or above x.
-fn up(x: f64) -> f32 {
-    let y = x as f32;
-    if (y as f64) < x { y.next_up() } else { y }
-}
-
-/// The f32 box around an f64 box (rounded outwards).
-fn outward(lo: DVec3, hi: DVec3) -> Aabb {
-    Aabb { min: Vec3::new(down(lo.x), down(lo.y), down(lo.z)), max: Vec3::new(up(hi.x), up(hi.y), up(hi.z)) }
 }
 
 /// 2^−⌊log₂ x⌋ for a positive f64 (clamped to the normal range).
@@ -407,6 +363,8 @@ impl Implicit for Quadric {
         let q = (p.as_dvec3() * self.s - self.center).abs();
         let abs_a = DMat3::from_cols(self.a.x_axis.abs(), self.a.y_axis.abs(), self.a.z_axis.abs());
         let mag = q.dot(abs_a * q) + self.b.abs().dot(q) + self.c.abs();
-        up(crate::numeric::UNIT_ROUNDOFF as f64 * self.value_f64(p.as_dvec3()).abs() + 12.0 * U64 * mag)
+        crate::aabb::round_up(
+            crate::numeric::UNIT_ROUNDOFF as f64 * self.value_f64(p.as_dvec3()).abs() + 12.0 * U64 * mag,
+        )
     }
 }

@@ -198,16 +198,7 @@ impl Poly {
 
 /// f64 bounds rounded outward to an f32 box, then cut to `b`.
 fn outward(lo: DVec3, hi: DVec3, b: &Aabb) -> Option<Aabb> {
-    let down = |x: f64| {
-        let f = x as f32;
-        if f as f64 > x { f.next_down() } else { f }
-    };
-    let up = |x: f64| {
-        let f = x as f32;
-        if (f as f64) < x { f.next_up() } else { f }
-    };
-    let r = Aabb { min: Vec3::new(down(lo.x), down(lo.y), down(lo.z)), max: Vec3::new(up(hi.x), up(hi.y), up(hi.z)) };
-    let r = r.intersection(*b);
+    let r = Aabb::around_f64(lo, hi).intersection(*b);
     (!r.is_empty()).then_some(r)
 }
 

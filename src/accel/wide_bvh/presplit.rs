@@ -16,7 +16,6 @@
 //! that hits it enters at least one of them: the watertight test sees the whole
 //! triangle in every leaf it is in, and a triangle found twice gives the same t.
 
-use crate::accel::clip::{down, up};
 use crate::{Aabb, TriangleMesh};
 use alloc::vec::Vec;
 
@@ -145,7 +144,7 @@ fn slab_clip(tri: [glam::Vec3; 3], axis: usize, lo: f32, hi: f32) -> Aabb {
     if !min.cmple(max).all() {
         return Aabb::EMPTY;
     }
-    Aabb { min: min.to_array().map(down).into(), max: max.to_array().map(up).into() }
+    Aabb::around_f64(min, max)
 }
 
 #[cfg(test)]
