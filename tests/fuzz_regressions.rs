@@ -501,3 +501,65 @@ fn tiny_vertex_normals_interpolate_to_unit_shading_normals() {
     let n = mesh.shading_normal(&hit);
     assert!((n.as_dvec3().length() - 1.0).abs() <= 2.0 * f64::from(f32::EPSILON), "{n}");
 }
+
+/// `shapes`: long thin triangles seen from far away or along a huge direction.
+/// The watertight test's t, the barycentric average of the vertices' depths after
+/// the f32 translation to the ray origin, carried that translation's error times
+/// the depth slope across the needle: hit points 20, 34 and 2770 tolerances outside
+/// the bounds (the worst a needle 7.7·10⁶ long and ~50 wide seen from 7·10⁷ away,
+/// its t 10⁵ units off the triangle). Hit/miss was right. t now comes from the
+/// triangle's plane in f64: on the plane to f32 rounding, inside the box, in every
+/// accelerator.
+#[test]
+fn needle_triangles_seen_from_far_get_their_plane_t() {
+    let cases = [
+        (
+            [
+                Vec3::new(0.0, 6.60791e-5, 31345214.0),
+                Vec3::new(1.1754944e-38, 31376.953, 1.387207e-26),
+                Vec3::new(0.93177474, -1.7403572, -1.1832453),
+            ],
+            Ray::new(
+                Vec3::new(1966729.1, -1935735.8, 19521884.0),
+                Vec3::new(-1.9821538e-23, 1.9667285e-23, -3.879468e-23),
+            ),
+        ),
+        (
+            [
+                Vec3::new(-0.0025975509, -0.0026460278, -0.012387542),
+                Vec3::new(5.9021284e-5, -0.00864833, 0.0085827),
+                Vec3::new(1.0399434e-8, 9.540315e-11, 288.62305),
+            ],
+            Ray::with_interval(
+                Vec3::new(-398.49185, -398.49493, -254.18915),
+                Vec3::new(4.6726544e22, 4.6726544e22, 4.6726544e22),
+                f32::NEG_INFINITY,
+                f32::INFINITY,
+            ),
+        ),
+        (
+            [
+                Vec3::new(-129.1249, -129.1249, -129.1249),
+                Vec3::new(0.0, 0.0, -7655029.5),
+                Vec3::new(-129.1249, -94.33468, -94.19878),
+            ],
+            Ray::with_interval(
+                Vec3::new(-38848490.0, -35882576.0, -45322320.0),
+                Vec3::new(6.5010175e16, 6.0046924e16, 6.9438635e16),
+                1.7769072e-15,
+                4.4548338e27,
+            ),
+        ),
+    ];
+    for (v, ray) in cases {
+        let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
+        let hit = every_accel_hits(&mesh, &ray);
+        let excess = box_excess(&mesh, &ray, hit.t);
+        assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+        // The exact plane t (f64 from the f32 data): within f32's rounding of it.
+        let [a, b, c] = v.map(|x| x.as_dvec3());
+        let n = (b - a).cross(c - a);
+        let want = n.dot(a - ray.origin.as_dvec3()) / n.dot(ray.dir.as_dvec3());
+        assert!(rel(hit.t, want) <= f32::EPSILON as f64, "t {} vs the plane's {want}", hit.t);
+    }
+}

@@ -17,6 +17,7 @@ use glam::{DVec3, Vec3};
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
     origin: Vec3,
+    dir: Vec3,
     kx: usize,
     kz: usize,
     sx: f32,
@@ -54,6 +55,7 @@ impl WatertightRay {
         let sz = 1.0 / d[kz];
         Some(WatertightRay {
             origin: ray.origin,
+            dir: d,
             kx,
             kz,
             sx: d[kx] * sz,
@@ -120,19 +122,55 @@ impl WatertightRay {
         if det == 0.0 || !det.is_finite() {
             return None;
         }
-        let az = self.sz * a[kz];
-        let bz = self.sz * b[kz];
-        let cz = self.sz * c[kz];
         let inv_det = 1.0 / det;
-        let (w, u, v) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
-        // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
-        // that sum underflows (tiny triangles, very long directions) even when t
-        // itself is a normal float, and then rounds to a wrong t, even to 0.
-        let t = w * az + u * bz + v * cz;
+        let (u, v) = if inv_det.is_finite() {
+            (e1 * inv_det, e2 * inv_det)
+        } else {
+            // A subnormal det (a triangle of area ~10⁻⁴⁰ in the sheared frame): the
+            // ratios in f64, where 1/det is finite.
+            let det = det as f64;
+            ((e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
+        };
+        let t = match self.plane_t(v0, v1, v2) {
+            Some(t) => t,
+            None => {
+                // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
+                // that sum underflows (tiny triangles, very long directions) even when t
+                // itself is a normal float, and then rounds to a wrong t, even to 0.
+                let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
+                e0 * inv_det * az + u * bz + v * cz
+            }
+        };
         if !(t > self.t_min && t < self.t_max) {
             return None;
         }
         Some((t, u, v))
+    }
+
+    /// The hit's t from the triangle's plane in f64, t = n·(v₀ − o) / n·d, or
+    /// `None` where the ray grazes the plane (|cos θ| < 2⁻²⁴).
+    ///
+    /// Why not the barycentric average of the sheared depths: that t carries the
+    /// f32 translation to the origin (u·‖vᵢ − o‖ per coordinate) times the depth
+    /// slope across the triangle. A needle 7.7·10⁶ long and 50 wide seen from
+    /// 7·10⁷ away got a t 10⁵ units off the triangle (fuzz finding
+    /// `shapes/crash-c2cdfd1b…`). From the f32 inputs in f64 the differences are
+    /// exact or within 2⁻⁵³, nothing over- or underflows, and t's relative error is
+    /// a few 2⁻⁵³ over cos θ: within f32's half ulp plus 2⁻²⁹ for cos θ ≥ 2⁻²⁴. The
+    /// hit/miss decision stays the watertight edge test's; only t comes from here,
+    /// in every accelerator alike (they all call this test), so closest-hit orders
+    /// hits by this t everywhere.
+    #[inline(always)]
+    fn plane_t(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<f32> {
+        let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
+        let n = (b - a).cross(c - a);
+        let d = self.dir.as_dvec3();
+        let den = n.dot(d);
+        // cos²θ ≥ 2⁻⁴⁸; squared lengths of f32 data cannot overflow f64 here.
+        if den * den < n.length_squared() * d.length_squared() * (1.0 / 281_474_976_710_656.0) {
+            return None;
+        }
+        Some((n.dot(a - self.origin.as_dvec3()) / den) as f32)
     }
 }
 
