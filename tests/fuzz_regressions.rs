@@ -563,3 +563,23 @@ fn needle_triangles_seen_from_far_get_their_plane_t() {
         assert!(rel(hit.t, want) <= f32::EPSILON as f64, "t {} vs the plane's {want}", hit.t);
     }
 }
+
+/// `shapes` (found after the plane t): a sliver whose width (vertices 10⁻²⁸
+/// apart) is below f64's resolution of its length (a vertex at 7): its f64
+/// normal was noise, and the plane t put the hit 1.5·10⁷ tolerances outside the
+/// bounds. The plane t is now taken only where its error bound, 2⁻⁵²·‖e₁‖‖e₂‖‖d‖
+/// over |n·d|, is below 2⁻³⁰; this sliver keeps the watertight t.
+#[test]
+fn sliver_below_f64_resolution_keeps_the_watertight_t() {
+    let v = [Vec3::new(6.081131e-13, 2.697998, 7.010498), Vec3::ZERO, Vec3::splat(1.0940764e-28)];
+    let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
+    let ray = Ray::with_interval(
+        Vec3::new(1.04e-43, 0.5, 2.7299803e-31),
+        Vec3::new(306200.06, 8.5498416e17, 3.5299598e18),
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+    );
+    let hit = every_accel_hits(&mesh, &ray);
+    let excess = box_excess(&mesh, &ray, hit.t);
+    assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+}

@@ -13,9 +13,12 @@ pub enum AccelKind {
     Brute,
     /// The BSP tree with arbitrary planes (the lecture's, traversal fixed).
     Bsp,
-    /// The best BVH for the set: the 4-wide [`WideBvh`] for triangle meshes, the
+    /// The best BVH for the set: the 8-wide [`WideBvh`] for triangle meshes, the
     /// binary [`Bvh`] for everything else.
     Bvh,
+    /// The 4-wide [`WideBvh`] for triangle meshes (the binary [`Bvh`] for
+    /// everything else), for comparisons.
+    Bvh4,
     /// The binary SAH BVH, whatever the primitives (for comparisons).
     Bvh2,
     /// The uniform grid.
@@ -37,9 +40,10 @@ pub const AUTO_BRUTE_MAX: usize = 2;
 
 impl AccelKind {
     /// Every concrete kind, in the order the CLI lists them.
-    pub const ALL: [AccelKind; 7] = [
+    pub const ALL: [AccelKind; 8] = [
         AccelKind::Brute,
         AccelKind::Bvh,
+        AccelKind::Bvh4,
         AccelKind::Bvh2,
         AccelKind::Grid,
         AccelKind::KdTree,
@@ -53,6 +57,7 @@ impl AccelKind {
             AccelKind::Brute => "brute",
             AccelKind::Bsp => "bsp",
             AccelKind::Bvh => "bvh",
+            AccelKind::Bvh4 => "bvh4",
             AccelKind::Bvh2 => "bvh2",
             AccelKind::Grid => "grid",
             AccelKind::KdTree => "kdtree",
@@ -85,7 +90,7 @@ pub enum AnyAccel {
     Bsp(Bsp),
     /// The binary BVH.
     Bvh(Bvh),
-    /// The 4-wide triangle BVH.
+    /// The wide (4 or 8) triangle BVH.
     WideBvh(WideBvh),
     /// Uniform grid.
     Grid(Grid),
@@ -121,6 +126,9 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
             AccelKind::Bsp => AnyAccel::Bsp(Bsp::build(prims, &BspConfig::default())),
             AccelKind::Bvh if prims.triangles().is_some() => {
                 AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig::default()))
+            }
+            AccelKind::Bvh4 if prims.triangles().is_some() => {
+                AnyAccel::WideBvh(WideBvh::build(prims, &BvhConfig { width: 4, ..BvhConfig::default() }))
             }
             _ => AnyAccel::Bvh(Bvh::build(prims, &BvhConfig::default())),
         }

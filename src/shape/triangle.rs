@@ -148,7 +148,8 @@ impl WatertightRay {
     }
 
     /// The hit's t from the triangle's plane in f64, t = n·(v₀ − o) / n·d, or
-    /// `None` where the ray grazes the plane (|cos θ| < 2⁻²⁴).
+    /// `None` where that t would not be good to 2⁻³⁰ (a grazing ray, a sliver
+    /// too thin for f64: see below).
     ///
     /// Why not the barycentric average of the sheared depths: that t carries the
     /// f32 translation to the origin (u·‖vᵢ − o‖ per coordinate) times the depth
@@ -156,18 +157,26 @@ impl WatertightRay {
     /// 7·10⁷ away got a t 10⁵ units off the triangle (fuzz finding
     /// `shapes/crash-c2cdfd1b…`). From the f32 inputs in f64 the differences are
     /// exact or within 2⁻⁵³, nothing over- or underflows, and t's relative error is
-    /// a few 2⁻⁵³ over cos θ: within f32's half ulp plus 2⁻²⁹ for cos θ ≥ 2⁻²⁴. The
+    /// a few 2⁻⁵³ over cos θ and over the sine of the triangle's angle at v₀. The
     /// hit/miss decision stays the watertight edge test's; only t comes from here,
     /// in every accelerator alike (they all call this test), so closest-hit orders
     /// hits by this t everywhere.
     #[inline(always)]
     fn plane_t(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<f32> {
         let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
-        let n = (b - a).cross(c - a);
+        let (e1, e2) = (b - a, c - a);
+        let n = e1.cross(e2);
         let d = self.dir.as_dvec3();
         let den = n.dot(d);
-        // cos²θ ≥ 2⁻⁴⁸; squared lengths of f32 data cannot overflow f64 here.
-        if den * den < n.length_squared() * d.length_squared() * (1.0 / 281_474_976_710_656.0) {
+        // The edges carry one f64 rounding each (f32 differences are exact unless
+        // their exponents are 29+ apart), so n's direction is good to about
+        // 2⁻⁵²·‖e₁‖‖e₂‖/‖n‖ and t to that over cos θ = |n·d|/‖n‖‖d‖: together
+        // 2⁻⁵²·‖e₁‖‖e₂‖‖d‖/|n·d|. Required ≤ 2⁻³⁰ (f32's half ulp is 2⁻²⁵):
+        // grazing rays and slivers whose width f64 cannot resolve (vertices 10⁻²⁸
+        // apart beside one at 7, fuzzed) keep the watertight t. Squared lengths
+        // of f32 data cannot overflow or underflow f64 here.
+        let scale = e1.length_squared() * e2.length_squared() * d.length_squared();
+        if den * den < scale * (1.0 / 17_592_186_044_416.0) {
             return None;
         }
         Some((n.dot(a - self.origin.as_dvec3()) / den) as f32)

@@ -39,6 +39,9 @@ pub struct BvhConfig {
     /// of extra references, given to the triangles whose boxes most exceed their
     /// area (`wide_bvh/presplit.rs`); 0 turns it off.
     pub split_budget: f32,
+    /// Children per node of the wide BVH over triangle meshes
+    /// ([`WideBvh`](crate::accel::WideBvh)): 8, or 4 for any other value.
+    pub width: usize,
 }
 
 impl Default for BvhConfig {
@@ -49,6 +52,7 @@ impl Default for BvhConfig {
             traversal_cost: 1.0,
             max_depth: MAX_DEPTH,
             split_budget: 7.0,
+            width: 8,
         }
     }
 }

@@ -1,15 +1,16 @@
-//! From the binary SAH tree to 4-wide nodes: each node adopts its two children, then
+//! From the binary SAH tree to wide nodes: each node adopts its two children, then
 //! repeatedly opens the inner child of largest surface area (the one a ray is most
-//! likely to enter) until it has four (the greedy collapse of Wald et al. 2008,
-//! "Getting Rid of Packets").
+//! likely to enter) until it has four or eight (the greedy collapse of Wald et al.
+//! 2008, "Getting Rid of Packets").
 
-use super::{EMPTY, LeafTri, Node4, WideBvh};
+use super::{EMPTY, LeafTri, Node, Nodes, WideBvh};
 use crate::accel::AccelStats;
-use crate::accel::bvh::Node;
+use crate::accel::bvh::Node as BinaryNode;
 use crate::{Aabb, TriangleMesh};
 use alloc::vec::Vec;
 
-pub(super) fn collapse(mesh: &TriangleMesh, binary: &[Node], order: &[u32]) -> WideBvh {
+/// The wide tree of `width` 8 (or 4 for any other value) over the binary tree.
+pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32], width: usize) -> WideBvh {
     let tris: Vec<LeafTri> = order
         .iter()
         .map(|&p| {
@@ -17,38 +18,49 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[Node], order: &[u32]) -> W
             LeafTri { v: [a.to_array(), b.to_array(), c.to_array()], prim: p }
         })
         .collect();
-    let mut out = WideBvh { nodes: Vec::new(), tris, root_leaf: None, stats: AccelStats::default() };
-    let mut stats = AccelStats { name: "bvh4", references: order.len(), ..AccelStats::default() };
+    let mut out = WideBvh { nodes: Nodes::W4(Vec::new()), tris, root_leaf: None, stats: AccelStats::default() };
+    let name = if width == 8 { "bvh8" } else { "bvh4" };
+    let mut stats = AccelStats { name, references: order.len(), ..AccelStats::default() };
     if binary.is_empty() {
         // nothing to hit
     } else if binary[0].count > 0 {
         out.root_leaf = Some((binary[0].offset, binary[0].count));
         stats.leaves = 1;
         stats.max_leaf = binary[0].count as usize;
+    } else if width == 8 {
+        out.nodes = Nodes::W8(Collapser::<8>::run(binary, &mut stats));
     } else {
-        let mut c = Collapser { binary, nodes: Vec::with_capacity(binary.len() / 3 + 1), stats: &mut stats };
-        c.node(0, 0);
-        out.nodes = c.nodes;
+        out.nodes = Nodes::W4(Collapser::<4>::run(binary, &mut stats));
     }
-    stats.nodes = out.nodes.len() + stats.leaves;
-    stats.bytes =
-        out.nodes.capacity() * core::mem::size_of::<Node4>() + out.tris.capacity() * core::mem::size_of::<LeafTri>();
+    let (count, bytes) = match &out.nodes {
+        Nodes::W4(n) => (n.len(), n.capacity() * core::mem::size_of::<Node<4>>()),
+        Nodes::W8(n) => (n.len(), n.capacity() * core::mem::size_of::<Node<8>>()),
+    };
+    stats.nodes = count + stats.leaves;
+    stats.bytes = bytes + out.tris.capacity() * core::mem::size_of::<LeafTri>();
     out.stats = stats;
     out
 }
 
-struct Collapser<'a> {
-    binary: &'a [Node],
-    nodes: Vec<Node4>,
+struct Collapser<'a, const W: usize> {
+    binary: &'a [BinaryNode],
+    nodes: Vec<Node<W>>,
     stats: &'a mut AccelStats,
 }
 
-impl Collapser<'_> {
-    /// Emits the 4-wide node for binary inner node `b`; returns its index.
+impl<const W: usize> Collapser<'_, W> {
+    /// The wide nodes of a binary tree whose root is an inner node.
+    fn run(binary: &[BinaryNode], stats: &mut AccelStats) -> Vec<Node<W>> {
+        let mut c = Collapser::<W> { binary, nodes: Vec::with_capacity(2 * binary.len() / W + 1), stats };
+        c.node(0, 0);
+        c.nodes
+    }
+
+    /// Emits the wide node for binary inner node `b`; returns its index.
     fn node(&mut self, b: usize, depth: usize) -> u32 {
         let n = &self.binary[b];
         let mut kids: Vec<usize> = alloc::vec![b + 1, n.offset as usize];
-        while kids.len() < 4 {
+        while kids.len() < W {
             // The inner child of largest area, if any.
             let open = kids
                 .iter()
@@ -65,8 +77,8 @@ impl Collapser<'_> {
             kids.push(self.binary[k].offset as usize);
         }
         let idx = self.nodes.len();
-        self.nodes.push(Node4 { bounds: [[f32::INFINITY; 4]; 6], child: [0; 4], count: [EMPTY; 4] });
-        for lane in 0..4 {
+        self.nodes.push(Node { bounds: [[f32::INFINITY; W]; 6], child: [0; W], count: [EMPTY; W] });
+        for lane in 0..W {
             let e = Aabb::EMPTY;
             let (bb, child, count) = match kids.get(lane) {
                 None => (e, 0, EMPTY),

@@ -1,7 +1,7 @@
-//! The 4-wide triangle BVH: the binary SAH tree collapsed into nodes of four
-//! children whose boxes are stored as SIMD lanes (structure of arrays) and tested
-//! together, with the triangles gathered in leaf order (no index chasing in the
-//! inner loop). The layout of Embree's BVH4 (Wald et al., "Embree: A Kernel
+//! The wide triangle BVH: the binary SAH tree collapsed into nodes of four or
+//! eight children ([`BvhConfig::width`]) whose boxes are stored as SIMD lanes
+//! (structure of arrays) and tested together, with the triangles gathered in leaf
+//! order (no index chasing in the inner loop). The layout of Embree's BVH4 (Wald et al., "Embree: A Kernel
 //! Framework for Efficient CPU Ray Tracing", 2014) and of Dammertz et al.,
 //! "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing" (2008).
 //!
@@ -21,17 +21,34 @@ use super::{Accel, AccelStats, Primitives};
 use crate::{Hit, Ray};
 use alloc::vec::Vec;
 
-/// A node: the boxes of four children as lanes, and where each child is.
+/// A node: the boxes of `W` (4 or 8) children as lanes, and where each child is.
 ///
 /// `bounds` rows: lo_x, hi_x, lo_y, hi_y, lo_z, hi_z. A child is an inner node
 /// (`count == 0`, `child` = node index), a leaf (`count` triangles from
 /// `child`), or unused (`count == EMPTY`, an empty box that no ray enters).
+/// 128 bytes (two cache lines) for W = 4, 256 for W = 8.
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(16))]
-pub(crate) struct Node4 {
-    pub bounds: [[f32; 4]; 6],
-    pub child: [u32; 4],
-    pub count: [u32; 4],
+#[repr(C, align(32))]
+pub(crate) struct Node<const W: usize> {
+    pub bounds: [[f32; W]; 6],
+    pub child: [u32; W],
+    pub count: [u32; W],
+}
+
+/// The nodes of a tree of either width.
+#[derive(Clone, Debug)]
+pub(crate) enum Nodes {
+    W4(Vec<Node<4>>),
+    W8(Vec<Node<8>>),
+}
+
+impl Nodes {
+    fn is_empty(&self) -> bool {
+        match self {
+            Nodes::W4(n) => n.is_empty(),
+            Nodes::W8(n) => n.is_empty(),
+        }
+    }
 }
 
 /// `count` of an unused child slot.
@@ -45,10 +62,10 @@ pub(crate) struct LeafTri {
     pub prim: u32,
 }
 
-/// The 4-wide BVH over a triangle mesh.
+/// The wide BVH over a triangle mesh.
 #[derive(Clone, Debug)]
 pub struct WideBvh {
-    pub(crate) nodes: Vec<Node4>,
+    pub(crate) nodes: Nodes,
     pub(crate) tris: Vec<LeafTri>,
     /// The root when the tree is a single leaf (`nodes` empty): (first, count).
     pub(crate) root_leaf: Option<(u32, u32)>,
@@ -66,9 +83,14 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
                 let info = PrimInfo::new(mesh);
                 let refs = presplit::presplit(mesh, &info.bounded, &info.bounds, config.split_budget);
                 let (binary, order) = build_binary_refs(refs.into_iter(), config);
-                collapse::collapse(mesh, &binary, &order)
+                collapse::collapse(mesh, &binary, &order, config.width)
             }
-            None => WideBvh { nodes: Vec::new(), tris: Vec::new(), root_leaf: None, stats: AccelStats::default() },
+            None => WideBvh {
+                nodes: Nodes::W4(Vec::new()),
+                tris: Vec::new(),
+                root_leaf: None,
+                stats: AccelStats::default(),
+            },
         });
         bvh.stats.build_seconds = secs;
         bvh.stats.primitives = prims.len();
