@@ -552,25 +552,48 @@ fn needle_triangles_seen_from_far_get_their_plane_t() {
         ),
     ];
     for (v, ray) in cases {
-        let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
-        let hit = every_accel_hits(&mesh, &ray);
-        let excess = box_excess(&mesh, &ray, hit.t);
-        assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
-        // The exact plane t (f64 from the f32 data): within f32's rounding of it.
-        let [a, b, c] = v.map(|x| x.as_dvec3());
-        let n = (b - a).cross(c - a);
-        let want = n.dot(a - ray.origin.as_dvec3()) / n.dot(ray.dir.as_dvec3());
-        assert!(rel(hit.t, want) <= f32::EPSILON as f64, "t {} vs the plane's {want}", hit.t);
+        needle_hit_has_its_plane_t(v, ray);
     }
 }
 
-/// `shapes` (found after the plane t): a sliver whose width (vertices 10⁻²⁸
-/// apart) is below f64's resolution of its length (a vertex at 7): its f64
-/// normal was noise, and the plane t put the hit 1.5·10⁷ tolerances outside the
-/// bounds. The plane t is now taken only where its error bound, 2⁻⁵²·‖e₁‖‖e₂‖‖d‖
-/// over |n·d|, is below 2⁻³⁰; this sliver keeps the watertight t.
+/// `shapes` (found after the plane t): a needle 8·10⁵ long and 10⁻² wide whose
+/// first vertex is its tip. The plane's normal was formed there, from the two long
+/// edges, where its f64 error bound 2⁻⁵²/sin(angle) failed the accuracy test, and
+/// the watertight t stayed, 939 tolerances off. The normal is now formed at the
+/// vertex of the largest angle.
 #[test]
-fn sliver_below_f64_resolution_keeps_the_watertight_t() {
+fn needle_seen_from_its_tip_gets_its_plane_t() {
+    let v = [
+        Vec3::new(-7.7977355e-36, 809570.3, -0.0005141602),
+        Vec3::splat(-0.0012091775),
+        Vec3::new(0.0073726624, -0.006897846, 0.004233505),
+    ];
+    let ray =
+        Ray::new(Vec3::new(-4231.712, 1.0000001, -5804.7314), Vec3::new(4.823829e-21, 1.0586965e-20, 6.6169465e-21));
+    needle_hit_has_its_plane_t(v, ray);
+}
+
+/// Every accelerator hits the one-triangle mesh `v` inside its box, at the f64
+/// plane t from the f32 data to within f32 rounding.
+fn needle_hit_has_its_plane_t(v: [Vec3; 3], ray: Ray) {
+    let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
+    let hit = every_accel_hits(&mesh, &ray);
+    let excess = box_excess(&mesh, &ray, hit.t);
+    assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+    // The plane t in f64 from the f32 data: within f32's rounding of it.
+    let [a, b, c] = v.map(|x| x.as_dvec3());
+    let n = (b - a).cross(c - a);
+    let want = n.dot(a - ray.origin.as_dvec3()) / n.dot(ray.dir.as_dvec3());
+    assert!(rel(hit.t, want) <= f32::EPSILON as f64, "t {} vs the plane's {want}", hit.t);
+}
+
+/// `shapes` (found after the plane t): a sliver 10⁻²⁸ wide beside a vertex at 7.
+/// Its f64 normal, formed at that far vertex from two edges 7 long that f64
+/// rounds to parallel, was noise, and the plane t put the hit 1.5·10⁷ tolerances
+/// outside the bounds. The normal is now formed at the vertex of the largest
+/// angle (here between the 10⁻²⁸ edge and a long one), where f64 resolves it.
+#[test]
+fn sliver_gets_its_normal_at_its_largest_angle() {
     let v = [Vec3::new(6.081131e-13, 2.697998, 7.010498), Vec3::ZERO, Vec3::splat(1.0940764e-28)];
     let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
     let ray = Ray::with_interval(
@@ -579,6 +602,30 @@ fn sliver_below_f64_resolution_keeps_the_watertight_t() {
         f32::NEG_INFINITY,
         f32::INFINITY,
     );
+    let hit = every_accel_hits(&mesh, &ray);
+    let excess = box_excess(&mesh, &ray, hit.t);
+    assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+}
+
+/// `shapes` (found after the plane t): a cap sliver, a needle 3.9·10⁷ long whose
+/// third vertex lies 1.9 off the segment between the other two, seen from
+/// 2.6·10⁸ away. At its largest angle (near 180°, sin ≈ 3·10⁻⁷) the f64 normal is
+/// still good to 10⁻⁹; a first accuracy test (2⁻³⁰ over sin·cos) refused it and
+/// kept the f32 t, 16 051 tolerances off.
+#[test]
+fn cap_sliver_seen_from_far_gets_its_plane_t() {
+    let v = [
+        Vec3::new(0.0, 0.0, -7655029.5),
+        Vec3::new(0.0, 6.60791e-5, 31345214.0),
+        Vec3::new(0.93730354, -1.7600176, -1.1783854),
+    ];
+    let ray = Ray::with_interval(
+        Vec3::new(117029300.0, 106707944.0, -209930720.0),
+        Vec3::new(-0.019391907, -0.017681645, 0.03674854),
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+    );
+    let mesh = TriangleMesh::new(v.to_vec(), vec![[0, 1, 2]]).unwrap();
     let hit = every_accel_hits(&mesh, &ray);
     let excess = box_excess(&mesh, &ray, hit.t);
     assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());

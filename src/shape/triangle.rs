@@ -131,7 +131,7 @@ impl WatertightRay {
             let det = det as f64;
             ((e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
         };
-        let t = match self.plane_t(v0, v1, v2) {
+        let t = match self.plane_t::<KZ>(v0, v1, v2) {
             Some(t) => t,
             None => {
                 // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
@@ -147,9 +147,9 @@ impl WatertightRay {
         Some((t, u, v))
     }
 
-    /// The hit's t from the triangle's plane in f64, t = n·(v₀ − o) / n·d, or
-    /// `None` where that t would not be good to 2⁻³⁰ (a grazing ray, a sliver
-    /// too thin for f64: see below).
+    /// The hit's t from the triangle's plane in f64, t = n·(v − o) / n·d, or
+    /// `None` where the plane is not determined in f64 (a cap sliver, or the ray
+    /// in the plane: see below).
     ///
     /// Why not the barycentric average of the sheared depths: that t carries the
     /// f32 translation to the origin (u·‖vᵢ − o‖ per coordinate) times the depth
@@ -157,29 +157,53 @@ impl WatertightRay {
     /// 7·10⁷ away got a t 10⁵ units off the triangle (fuzz finding
     /// `shapes/crash-c2cdfd1b…`). From the f32 inputs in f64 the differences are
     /// exact or within 2⁻⁵³, nothing over- or underflows, and t's relative error is
-    /// a few 2⁻⁵³ over cos θ and over the sine of the triangle's angle at v₀. The
+    /// a few 2⁻⁵³ over cos θ and over the sine of the triangle's largest angle. The
     /// hit/miss decision stays the watertight edge test's; only t comes from here,
     /// in every accelerator alike (they all call this test), so closest-hit orders
     /// hits by this t everywhere.
     #[inline(always)]
-    fn plane_t(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<f32> {
+    fn plane_t<const KZ: usize>(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<f32> {
         let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
-        let (e1, e2) = (b - a, c - a);
+        // n from the two shorter edges, at the vertex opposite the longest one
+        // (the largest angle, ≥ 60°): the same exact normal from any vertex, but
+        // the edges carry one f64 rounding each (f32 differences are exact unless
+        // their exponents are 29+ apart), so n's direction is good to about
+        // 2⁻⁵²·‖e₁‖‖e₂‖/‖n‖ = 2⁻⁵²/sin(angle), smallest there. A needle
+        // (8·10⁵ long, 10⁻² wide, fuzzed) formed at its tip has 2⁻⁵²·10⁸; a
+        // sliver 10⁻²⁸ wide beside a vertex at 7 (fuzzed) formed at the far
+        // vertex had no normal left at all.
+        let (ab, bc, ca) = ((b - a).length_squared(), (c - b).length_squared(), (a - c).length_squared());
+        let (p, e1, e2, l1l2) = if ab >= bc && ab >= ca {
+            (c, a - c, b - c, ca * bc)
+        } else if bc >= ca {
+            (a, b - a, c - a, ab * ca)
+        } else {
+            (b, c - b, a - b, bc * ab)
+        };
         let n = e1.cross(e2);
+        // t is then good to about n's error over cos θ = |n·d|/‖n‖‖d‖: together
+        // 2⁻⁵²·‖e₁‖‖e₂‖‖d‖/|n·d| = 2⁻⁵²/(sin·cos). Where that exceeds 2⁻²⁰ (16
+        // f32 ulps) the plane is not determined in f64: a ray in the triangle's
+        // plane (fuzzed: the plane t was 10¹⁹ for a ray along an edge) or a cap
+        // sliver (its largest angle within 2⁻³² of 180°, a segment to f64). The
+        // watertight t, a barycentric average of the vertices' depths, stays there.
+        // Elsewhere the plane t is the better of the two, also for grazing rays,
+        // where both lose accuracy as 1/cos θ, the f64 one from 2²⁹ times smaller
+        // roundings. Squared lengths of f32 data cannot overflow or underflow f64.
         let d = self.dir.as_dvec3();
         let den = n.dot(d);
-        // The edges carry one f64 rounding each (f32 differences are exact unless
-        // their exponents are 29+ apart), so n's direction is good to about
-        // 2⁻⁵²·‖e₁‖‖e₂‖/‖n‖ and t to that over cos θ = |n·d|/‖n‖‖d‖: together
-        // 2⁻⁵²·‖e₁‖‖e₂‖‖d‖/|n·d|. Required ≤ 2⁻³⁰ (f32's half ulp is 2⁻²⁵):
-        // grazing rays and slivers whose width f64 cannot resolve (vertices 10⁻²⁸
-        // apart beside one at 7, fuzzed) keep the watertight t. Squared lengths
-        // of f32 data cannot overflow or underflow f64 here.
-        let scale = e1.length_squared() * e2.length_squared() * d.length_squared();
-        if den * den < scale * (1.0 / 17_592_186_044_416.0) {
+        if den * den < l1l2 * d.length_squared() * (1.0 / 18_446_744_073_709_551_616.0) {
             return None;
         }
-        Some((n.dot(a - self.origin.as_dvec3()) / den) as f32)
+        let o = self.origin.as_dvec3();
+        // Every point of the triangle lies between the vertices' depths (their t
+        // along the dominant axis): a plane crossing beyond them is one the edge
+        // test accepted within its rounding, and the nearest point of the range
+        // is the closest to the triangle (fuzzed: a ray 10⁻⁸ off an edge's line,
+        // its plane t 10¹⁹, twice the vertices' depths).
+        let z = [a, b, c].map(|v| (v[KZ] - o[KZ]) / d[KZ]);
+        let t = (n.dot(p - o) / den).clamp(z[0].min(z[1]).min(z[2]), z[0].max(z[1]).max(z[2]));
+        Some(t as f32)
     }
 }
 

@@ -18,7 +18,13 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
             LeafTri { v: [a.to_array(), b.to_array(), c.to_array()], prim: p }
         })
         .collect();
-    let mut out = WideBvh { nodes: Nodes::W4(Vec::new()), tris, root_leaf: None, stats: AccelStats::default() };
+    let mut out = WideBvh {
+        nodes: Nodes::W4(Vec::new()),
+        tris,
+        root_leaf: None,
+        avx: width == 8 && super::has_avx(),
+        stats: AccelStats::default(),
+    };
     let name = if width == 8 { "bvh8" } else { "bvh4" };
     let mut stats = AccelStats { name, references: order.len(), ..AccelStats::default() };
     if binary.is_empty() {

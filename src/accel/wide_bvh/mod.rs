@@ -69,7 +69,22 @@ pub struct WideBvh {
     pub(crate) tris: Vec<LeafTri>,
     /// The root when the tree is a single leaf (`nodes` empty): (first, count).
     pub(crate) root_leaf: Option<(u32, u32)>,
+    /// Whether the 8-wide box test may use AVX ([`has_avx`], checked at build).
+    pub(crate) avx: bool,
     stats: AccelStats,
+}
+
+/// Whether this CPU has AVX: detected at run time with `std`, else whether the
+/// build targets it.
+pub(crate) fn has_avx() -> bool {
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
+    {
+        std::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
+    {
+        cfg!(target_feature = "avx")
+    }
 }
 
 impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
@@ -89,6 +104,7 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
                 nodes: Nodes::W4(Vec::new()),
                 tris: Vec::new(),
                 root_leaf: None,
+                avx: false,
                 stats: AccelStats::default(),
             },
         });

@@ -106,6 +106,100 @@ impl Slab4 {
     }
 }
 
+/// A node's box test for a ray: entry distances of its `W` children and the mask
+/// of those entered before `t_max`.
+trait Lanes<const W: usize> {
+    fn test(&self, node: &Node<W>, t_max: f32) -> ([f32; W], u32);
+}
+
+/// The SSE test ([`Slab4::test`]), `SPECIAL` for rays with parallel or tiny axes.
+struct Sse<'a, const SPECIAL: bool>(&'a Slab4);
+
+impl<const W: usize, const SPECIAL: bool> Lanes<W> for Sse<'_, SPECIAL> {
+    #[inline(always)]
+    fn test(&self, node: &Node<W>, t_max: f32) -> ([f32; W], u32) {
+        self.0.test::<W, SPECIAL>(node, t_max)
+    }
+}
+
+/// The AVX test of 8-wide nodes: [`Slab4::test4`]'s arithmetic on 8 lanes at once,
+/// operation for operation, so the masks and distances are the SSE path's.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{FAR_PAD, Lanes, Node, Slab4};
+    use core::arch::x86_64::*;
+
+    pub(super) struct Avx<const SPECIAL: bool> {
+        org: [__m256; 3],
+        inv: [__m256; 3],
+        near: [usize; 3],
+        t_min: __m256,
+        parallel: [bool; 3],
+        tiny: [bool; 3],
+    }
+
+    impl<const SPECIAL: bool> Avx<SPECIAL> {
+        #[target_feature(enable = "avx")]
+        pub(super) fn new(s: &Slab4) -> Avx<SPECIAL> {
+            let splat = |v: glam::Vec4| _mm256_set1_ps(v.x);
+            Avx {
+                org: s.org.map(splat),
+                inv: s.inv.map(splat),
+                near: s.near,
+                t_min: splat(s.t_min),
+                parallel: s.parallel,
+                tiny: s.tiny,
+            }
+        }
+
+        #[target_feature(enable = "avx")]
+        #[inline]
+        fn test8(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
+            // SAFETY: [f32; 8] and __m256 have the same size and any bits are valid.
+            let row = |r: usize| unsafe { core::mem::transmute::<[f32; 8], __m256>(node.bounds[r]) };
+            let mut tn = self.t_min;
+            let mut tf = _mm256_set1_ps(f32::INFINITY);
+            let mut inside = 0xff;
+            for axis in 0..3 {
+                let o = self.org[axis];
+                if SPECIAL && self.parallel[axis] {
+                    let (lo, hi) = (row(2 * axis), row(2 * axis + 1));
+                    let m = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, o), _mm256_cmp_ps::<_CMP_LE_OQ>(o, hi));
+                    inside &= _mm256_movemask_ps(m) as u32;
+                    continue;
+                }
+                let near = row(self.near[axis]);
+                let far = row(self.near[axis] ^ 1);
+                let mut a = _mm256_mul_ps(_mm256_sub_ps(near, o), self.inv[axis]);
+                let mut b = _mm256_mul_ps(_mm256_sub_ps(far, o), self.inv[axis]);
+                if SPECIAL && self.tiny[axis] {
+                    let zero = _mm256_setzero_ps();
+                    a = _mm256_blendv_ps(_mm256_set1_ps(f32::NEG_INFINITY), a, _mm256_cmp_ps::<_CMP_GT_OQ>(a, zero));
+                    b = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), b, _mm256_cmp_ps::<_CMP_LT_OQ>(b, zero));
+                }
+                // glam's max/min are minps/maxps with the same operand order.
+                tn = _mm256_max_ps(tn, a);
+                tf = _mm256_min_ps(tf, b);
+            }
+            let neg = _mm256_cmp_ps::<_CMP_LT_OQ>(tf, _mm256_setzero_ps());
+            let pad = _mm256_blendv_ps(_mm256_set1_ps(FAR_PAD), _mm256_set1_ps(crate::aabb::FAR_PAD_NEG), neg);
+            let tf = _mm256_min_ps(_mm256_mul_ps(tf, pad), _mm256_set1_ps(t_max));
+            let hit = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, tf)) as u32 & inside;
+            // SAFETY: as above.
+            (unsafe { core::mem::transmute::<__m256, [f32; 8]>(tn) }, hit)
+        }
+    }
+
+    impl<const SPECIAL: bool> Lanes<8> for Avx<SPECIAL> {
+        #[inline(always)]
+        fn test(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
+            // SAFETY: an `Avx` is made only by `new`, itself only called where AVX
+            // was detected (see `closest_avx`), so the CPU has AVX.
+            unsafe { self.test8(node, t_max) }
+        }
+    }
+}
+
 #[inline(always)]
 fn test_leaf(tris: &[LeafTri], w: &mut WatertightRay, best: &mut Option<RawHit>) {
     for tri in tris {
@@ -158,20 +252,48 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
         return None;
     }
     let slab = Slab4::new(ray);
+    let tris = &bvh.tris;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => closest::<4, false>(nodes, &bvh.tris, &slab, w),
-        (Nodes::W4(nodes), true) => closest::<4, true>(nodes, &bvh.tris, &slab, w),
-        (Nodes::W8(nodes), false) => closest::<8, false>(nodes, &bvh.tris, &slab, w),
-        (Nodes::W8(nodes), true) => closest::<8, true>(nodes, &bvh.tris, &slab, w),
+        (Nodes::W4(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
+        (Nodes::W4(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
+        #[cfg(target_arch = "x86_64")]
+        (Nodes::W8(nodes), special) if bvh.avx => {
+            // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+            unsafe { closest_avx(nodes, tris, &slab, w, special) }
+        }
+        (Nodes::W8(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
+        (Nodes::W8(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
+    }
+}
+
+/// [`closest`] over 8-wide nodes with the AVX box test, compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn closest_avx(nodes: &[Node<8>], tris: &[LeafTri], slab: &Slab4, w: WatertightRay, special: bool) -> Option<RawHit> {
+    if special {
+        closest(nodes, tris, &avx::Avx::<true>::new(slab), w)
+    } else {
+        closest(nodes, tris, &avx::Avx::<false>::new(slab), w)
+    }
+}
+
+/// [`any_below`] over 8-wide nodes with the AVX box test, compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn any_below_avx(nodes: &[Node<8>], tris: &[LeafTri], slab: &Slab4, w: &WatertightRay, t_max: f32) -> bool {
+    if slab.special {
+        any_below(nodes, tris, &avx::Avx::<true>::new(slab), w, t_max)
+    } else {
+        any_below(nodes, tris, &avx::Avx::<false>::new(slab), w, t_max)
     }
 }
 
 /// The closest hit below the root `nodes[0]`.
 #[inline(always)]
-fn closest<const W: usize, const SPECIAL: bool>(
+fn closest<const W: usize>(
     nodes: &[Node<W>],
     tris: &[LeafTri],
-    slab: &Slab4,
+    lanes: &impl Lanes<W>,
     mut w: WatertightRay,
 ) -> Option<RawHit> {
     let mut best = None;
@@ -181,7 +303,7 @@ fn closest<const W: usize, const SPECIAL: bool>(
     loop {
         counters::node_visit();
         let n = &nodes[node as usize];
-        let (tn, mut mask) = slab.test::<W, SPECIAL>(n, w.t_max);
+        let (tn, mut mask) = lanes.test(n, w.t_max);
         // Hit children sorted by entry distance (insertion sort of ≤ W); all but the
         // nearest pushed farthest first, so they pop nearest first.
         let mut hits: [Entry; W] = [(0, 0, 0.0); W];
@@ -243,10 +365,13 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     let slab = Slab4::new(ray);
     let (tris, t_max) = (&bvh.tris, ray.t_max);
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => any_below::<4, false>(nodes, tris, &slab, &w, t_max),
-        (Nodes::W4(nodes), true) => any_below::<4, true>(nodes, tris, &slab, &w, t_max),
-        (Nodes::W8(nodes), false) => any_below::<8, false>(nodes, tris, &slab, &w, t_max),
-        (Nodes::W8(nodes), true) => any_below::<8, true>(nodes, tris, &slab, &w, t_max),
+        (Nodes::W4(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
+        (Nodes::W4(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+        (Nodes::W8(nodes), _) if bvh.avx => unsafe { any_below_avx(nodes, tris, &slab, &w, t_max) },
+        (Nodes::W8(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
+        (Nodes::W8(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
     }
 }
 
@@ -262,10 +387,10 @@ fn any_hit(tris: &[LeafTri], w: &WatertightRay) -> bool {
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
 /// the first hit ends the query, so ordering would cost without paying).
 #[inline(always)]
-fn any_below<const W: usize, const SPECIAL: bool>(
+fn any_below<const W: usize>(
     nodes: &[Node<W>],
     tris: &[LeafTri],
-    slab: &Slab4,
+    lanes: &impl Lanes<W>,
     w: &WatertightRay,
     t_max: f32,
 ) -> bool {
@@ -275,7 +400,7 @@ fn any_below<const W: usize, const SPECIAL: bool>(
     loop {
         counters::node_visit();
         let n = &nodes[node as usize];
-        let (_, mut mask) = slab.test::<W, SPECIAL>(n, t_max);
+        let (_, mut mask) = lanes.test(n, t_max);
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
@@ -291,5 +416,118 @@ fn any_below<const W: usize, const SPECIAL: bool>(
         }
         sp -= 1;
         node = stack.get(sp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::{Accel, BvhConfig};
+    use crate::procedural;
+
+    /// SplitMix64: a few hundred thousand cases without a dependency.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn f32(&mut self, a: f32, b: f32) -> f32 {
+            a + (b - a) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
+        }
+        /// Mostly ordinary values, sometimes 0, ±0-adjacent, tiny, huge or infinite.
+        fn component(&mut self) -> f32 {
+            match self.next() % 16 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => self.f32(-1.0, 1.0) * 1e-35,
+                3 => self.f32(-1.0, 1.0) * 1e30,
+                4 => f32::INFINITY,
+                _ => self.f32(-2.0, 2.0),
+            }
+        }
+    }
+
+    fn random_node(rng: &mut Rng) -> Node<8> {
+        let mut n = Node { bounds: [[0.0; 8]; 6], child: [0; 8], count: [1; 8] };
+        for lane in 0..8 {
+            for axis in 0..3 {
+                let (a, b) = (rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
+                let (lo, hi) = if rng.next().is_multiple_of(8) {
+                    (f32::INFINITY, f32::NEG_INFINITY)
+                } else {
+                    (a.min(b), a.max(b))
+                };
+                n.bounds[2 * axis][lane] = lo;
+                n.bounds[2 * axis + 1][lane] = hi;
+            }
+        }
+        n
+    }
+
+    /// The AVX test of an 8-wide node gives the SSE test's mask and, in the lanes it
+    /// enters, its distances bit for bit, for ordinary and special rays.
+    #[test]
+    fn avx_box_test_is_the_sse_test() {
+        if !super::super::has_avx() {
+            return;
+        }
+        let mut rng = Rng(8);
+        let mut entered = 0;
+        for _ in 0..200_000 {
+            let node = random_node(&mut rng);
+            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
+            let d = Vec3::new(rng.component(), rng.component(), rng.component());
+            let t_min = if rng.next().is_multiple_of(4) { f32::NEG_INFINITY } else { 0.0 };
+            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
+            let ray = Ray::with_interval(o, d, t_min, t_max);
+            if !ray.is_valid() {
+                continue;
+            }
+            let slab = Slab4::new(&ray);
+            let (want, got) = if slab.special {
+                // SAFETY: AVX was detected above.
+                (Sse::<true>(&slab).test(&node, t_max), unsafe { avx::Avx::<true>::new(&slab) }.test(&node, t_max))
+            } else {
+                (Sse::<false>(&slab).test(&node, t_max), unsafe { avx::Avx::<false>::new(&slab) }.test(&node, t_max))
+            };
+            assert_eq!(want.1, got.1, "mask: {ray:?} {node:?}");
+            for lane in 0..8 {
+                if want.1 & (1 << lane) != 0 {
+                    assert_eq!(want.0[lane].to_bits(), got.0[lane].to_bits(), "lane {lane}: {ray:?} {node:?}");
+                }
+            }
+            entered += want.1.count_ones();
+        }
+        assert!(entered > 20_000, "the cases must enter boxes: {entered}");
+    }
+
+    /// The 8-wide tree answers the same with the AVX and the SSE box test.
+    #[test]
+    fn avx_and_sse_traversals_agree() {
+        let mesh = procedural::icosphere(Vec3::ZERO, 1.0, 3);
+        let mut bvh = WideBvh::build(&mesh, &BvhConfig::default());
+        assert!(matches!(bvh.nodes, Nodes::W8(_)));
+        let mut rng = Rng(9);
+        let rays: alloc::vec::Vec<Ray> = (0..20_000)
+            .map(|_| {
+                let o = Vec3::new(rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
+                Ray::new(o, Vec3::new(rng.component(), rng.component(), rng.component()))
+            })
+            .collect();
+        let answer = |bvh: &WideBvh| -> alloc::vec::Vec<(Option<(u32, u32)>, bool)> {
+            rays.iter()
+                .map(|r| (bvh.intersect(&mesh, r).map(|h| (h.prim, h.t.to_bits())), bvh.occluded(&mesh, r)))
+                .collect()
+        };
+        let with = answer(&bvh);
+        bvh.avx = false;
+        let without = answer(&bvh);
+        assert_eq!(with, without);
+        assert!(with.iter().filter(|a| a.0.is_some()).count() > 1000);
     }
 }
