@@ -173,12 +173,12 @@ impl WatertightRay {
         // sliver 10⁻²⁸ wide beside a vertex at 7 (fuzzed) formed at the far
         // vertex had no normal left at all.
         let (ab, bc, ca) = ((b - a).length_squared(), (c - b).length_squared(), (a - c).length_squared());
-        let (p, e1, e2, l1l2) = if ab >= bc && ab >= ca {
-            (c, a - c, b - c, ca * bc)
+        let (e1, e2, l1l2) = if ab >= bc && ab >= ca {
+            (a - c, b - c, ca * bc)
         } else if bc >= ca {
-            (a, b - a, c - a, ab * ca)
+            (b - a, c - a, ab * ca)
         } else {
-            (b, c - b, a - b, bc * ab)
+            (c - b, a - b, bc * ab)
         };
         let n = e1.cross(e2);
         // t is then good to about n's error over cos θ = |n·d|/‖n‖‖d‖: together
@@ -196,13 +196,26 @@ impl WatertightRay {
             return None;
         }
         let o = self.origin.as_dvec3();
+        // The plane's offset from the vertex nearest the origin: n·(v − o) is the
+        // same for every vertex, but its rounding grows with ‖v − o‖ (fuzzed: a
+        // ray from a vertex, t_min > 0, got t = 91 of rounding noise from the far
+        // vertex, where the true t is 0).
+        let (pa, pb, pc) = (a - o, b - o, c - o);
+        let (da, db, dc) = (pa.length_squared(), pb.length_squared(), pc.length_squared());
+        let near = if da <= db && da <= dc {
+            pa
+        } else if db <= dc {
+            pb
+        } else {
+            pc
+        };
         // Every point of the triangle lies between the vertices' depths (their t
         // along the dominant axis): a plane crossing beyond them is one the edge
         // test accepted within its rounding, and the nearest point of the range
         // is the closest to the triangle (fuzzed: a ray 10⁻⁸ off an edge's line,
         // its plane t 10¹⁹, twice the vertices' depths).
         let z = [a, b, c].map(|v| (v[KZ] - o[KZ]) / d[KZ]);
-        let t = (n.dot(p - o) / den).clamp(z[0].min(z[1]).min(z[2]), z[0].max(z[1]).max(z[2]));
+        let t = (n.dot(near) / den).clamp(z[0].min(z[1]).min(z[2]), z[0].max(z[1]).max(z[2]));
         Some(t as f32)
     }
 }
