@@ -20,6 +20,8 @@ mod octree;
 mod prim_info;
 mod primitives;
 mod stats;
+#[cfg(test)]
+mod test_rng;
 mod wide_bvh;
 
 pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};

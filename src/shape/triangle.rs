@@ -172,13 +172,14 @@ impl WatertightRay {
         // (8·10⁵ long, 10⁻² wide, fuzzed) formed at its tip has 2⁻⁵²·10⁸; a
         // sliver 10⁻²⁸ wide beside a vertex at 7 (fuzzed) formed at the far
         // vertex had no normal left at all.
-        let (ab, bc, ca) = ((b - a).length_squared(), (c - b).length_squared(), (a - c).length_squared());
-        let (e1, e2, l1l2) = if ab >= bc && ab >= ca {
-            (a - c, b - c, ca * bc)
-        } else if bc >= ca {
-            (b - a, c - a, ab * ca)
+        let (ab, bc, ca) = (b - a, c - b, a - c);
+        let (lab, lbc, lca) = (ab.length_squared(), bc.length_squared(), ca.length_squared());
+        let (e1, e2, l1l2) = if lab >= lbc && lab >= lca {
+            (ca, -bc, lca * lbc)
+        } else if lbc >= lca {
+            (ab, -ca, lab * lca)
         } else {
-            (c - b, a - b, bc * ab)
+            (bc, -ab, lbc * lab)
         };
         let n = e1.cross(e2);
         // t is then good to about n's error over cos θ = |n·d|/‖n‖‖d‖: together
@@ -214,8 +215,10 @@ impl WatertightRay {
         // test accepted within its rounding, and the nearest point of the range
         // is the closest to the triangle (fuzzed: a ray 10⁻⁸ off an edge's line,
         // its plane t 10¹⁹, twice the vertices' depths).
-        let z = [a, b, c].map(|v| (v[KZ] - o[KZ]) / d[KZ]);
-        let t = (n.dot(near) / den).clamp(z[0].min(z[1]).min(z[2]), z[0].max(z[1]).max(z[2]));
+        let (lo, hi) = (pa[KZ].min(pb[KZ]).min(pc[KZ]), pa[KZ].max(pb[KZ]).max(pc[KZ]));
+        // Division is monotone: the quotients' range is that of (lo, hi) / d_kz.
+        let (z0, z1) = (lo / d[KZ], hi / d[KZ]);
+        let t = (n.dot(near) / den).clamp(z0.min(z1), z0.max(z1));
         Some(t as f32)
     }
 }

@@ -6,6 +6,7 @@
 use super::build::{Sah, build_audited, find_split, split_probabilities};
 use super::traverse::widen;
 use super::*;
+use crate::accel::test_rng::Rng;
 use crate::accel::{BruteForce, ShapeList};
 use crate::procedural::icosphere;
 use crate::{Sphere, TriangleMesh};
@@ -13,32 +14,10 @@ use alloc::vec;
 use alloc::vec::Vec;
 use glam::{DVec3, Vec3};
 
-/// SplitMix64.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn f32(&mut self, a: f32, b: f32) -> f32 {
-        let u = (self.next() >> 40) as f32 / (1u64 << 24) as f32;
-        a + (b - a) * u
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn in_cube(&mut self, h: f32) -> Vec3 {
-        Vec3::new(self.f32(-h, h), self.f32(-h, h), self.f32(-h, h))
-    }
-    /// A coordinate on the grid of eighths in [-1, 1]: shared by many primitives, so
-    /// planar events, ties and planes through edges are the rule.
-    fn grid(&mut self) -> f32 {
-        (self.below(17) as f32 - 8.0) / 8.0
-    }
+/// A coordinate on the grid of eighths in [-1, 1]: shared by many primitives, so
+/// planar events, ties and planes through edges are the rule.
+fn grid(rng: &mut Rng) -> f32 {
+    (rng.below(17) as f32 - 8.0) / 8.0
 }
 
 fn mesh(tris: &[[Vec3; 3]]) -> TriangleMesh {
@@ -83,9 +62,9 @@ fn scenes(seed: u64, n: usize) -> Vec<(&'static str, TriangleMesh)> {
     let flat: Vec<_> = (0..n)
         .map(|_| {
             let k = rng.below(3);
-            let h = rng.grid();
+            let h = grid(&mut rng);
             let mut p = || {
-                let mut v = Vec3::new(rng.grid(), rng.grid(), rng.grid()) * 0.5 + rng.in_cube(0.2);
+                let mut v = Vec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng)) * 0.5 + rng.in_cube(0.2);
                 v[k] = h;
                 v
             };
@@ -95,7 +74,7 @@ fn scenes(seed: u64, n: usize) -> Vec<(&'static str, TriangleMesh)> {
     out.push(("flat", mesh(&flat)));
     let mut cubes = Vec::new();
     for _ in 0..n.div_ceil(12) {
-        let a = Vec3::new(rng.grid(), rng.grid(), rng.grid());
+        let a = Vec3::new(grid(&mut rng), grid(&mut rng), grid(&mut rng));
         let e = Vec3::new(rng.below(4) as f32 + 1.0, rng.below(4) as f32 + 1.0, rng.below(4) as f32 + 1.0) / 8.0;
         cubes.extend(cube(a, a + e));
     }

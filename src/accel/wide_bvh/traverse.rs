@@ -422,33 +422,19 @@ fn any_below<const W: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::accel::test_rng::Rng;
     use crate::accel::{Accel, BvhConfig};
     use crate::procedural;
 
-    /// SplitMix64: a few hundred thousand cases without a dependency.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-        fn f32(&mut self, a: f32, b: f32) -> f32 {
-            a + (b - a) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
-        }
-        /// Mostly ordinary values, sometimes 0, ±0-adjacent, tiny, huge or infinite.
-        fn component(&mut self) -> f32 {
-            match self.next() % 16 {
-                0 => 0.0,
-                1 => -0.0,
-                2 => self.f32(-1.0, 1.0) * 1e-35,
-                3 => self.f32(-1.0, 1.0) * 1e30,
-                4 => f32::INFINITY,
-                _ => self.f32(-2.0, 2.0),
-            }
+    /// Mostly ordinary values, sometimes 0, −0, tiny, huge or infinite.
+    fn component(rng: &mut Rng) -> f32 {
+        match rng.next() % 16 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => rng.f32(-1.0, 1.0) * 1e-35,
+            3 => rng.f32(-1.0, 1.0) * 1e30,
+            4 => f32::INFINITY,
+            _ => rng.f32(-2.0, 2.0),
         }
     }
 
@@ -481,7 +467,7 @@ mod tests {
         for _ in 0..200_000 {
             let node = random_node(&mut rng);
             let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
-            let d = Vec3::new(rng.component(), rng.component(), rng.component());
+            let d = Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng));
             let t_min = if rng.next().is_multiple_of(4) { f32::NEG_INFINITY } else { 0.0 };
             let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
             let ray = Ray::with_interval(o, d, t_min, t_max);
@@ -516,7 +502,7 @@ mod tests {
         let rays: alloc::vec::Vec<Ray> = (0..20_000)
             .map(|_| {
                 let o = Vec3::new(rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
-                Ray::new(o, Vec3::new(rng.component(), rng.component(), rng.component()))
+                Ray::new(o, Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng)))
             })
             .collect();
         let answer = |bvh: &WideBvh| -> alloc::vec::Vec<(Option<(u32, u32)>, bool)> {
