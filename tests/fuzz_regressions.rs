@@ -8,7 +8,7 @@ use lancer::numeric::{polynomial_roots, polynomial_roots_in};
 use lancer::optics::{fresnel_dielectric, fresnel_schlick, refract, total_internal_reflection};
 use lancer::{
     Aabb, ConvexPolygon, Cylinder, Disk, FillRule, Hit, Hyperboloid, Paraboloid, Plane, Polygon, Quadric, Ray, Shape,
-    Sheets, TriangleMesh,
+    Sheets, Triangle, TriangleMesh,
 };
 
 /// `shapes`: a needle cylinder (radius 2.5·10⁻¹⁰, height 19) and a ray passing
@@ -629,4 +629,152 @@ fn cap_sliver_seen_from_far_gets_its_plane_t() {
     let hit = every_accel_hits(&mesh, &ray);
     let excess = box_excess(&mesh, &ray, hit.t);
     assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+}
+
+/// A hit's point lies in the shape's box (the contract's 4u tolerance), checked
+/// with `occluded` agreeing.
+fn hit_in_box(shape: &dyn Shape, ray: &Ray) -> Option<Hit> {
+    let hit = shape.intersect(ray);
+    assert_eq!(shape.occluded(ray), hit.is_some(), "{ray:?}");
+    if let Some(h) = hit {
+        let excess = box_excess(shape, ray, h.t);
+        assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {ray:?} {h:?}", shape.bounds());
+    }
+    hit
+}
+
+/// `shapes` fuzz target, 10-minute run on 30f09a1 (`crash-a9bf656a…`,
+/// `crash-94429ab8…`, `crash-b5e067f6…`, `crash-2fb5424a…`): triangles seen from
+/// 10³..10⁵ of their size away or at grazing angles, whose f32 edge test accepts
+/// rays that pass beside them within its rounding, and slivers whose plane f64
+/// does not determine (their watertight t 50% off). The plane t put the point on
+/// the plane up to 26 601 tolerances beside the triangle's box; t is now clamped to
+/// the ray's slab interval with that box (`shape/box_clamp.rs`).
+#[test]
+fn triangle_hits_are_clamped_into_their_box() {
+    let far = Triangle::new(
+        Vec3::new(-1.6048762, -1.6038432, -1.6038432),
+        Vec3::new(-8.712344, -1.7029436, -2.0978029),
+        Vec3::new(-1.7039765, -1.7029436, -1.7029436),
+    );
+    let ray =
+        Ray::new(Vec3::new(-31424.318, -31046.371, -31046.568), Vec3::new(0.0003146806, 0.00031093034, 0.00031093034));
+    assert!(hit_in_box(&far, &ray).is_some(), "the edge test accepts it");
+    let sliver = Triangle::new(Vec3::new(0.0, 0.0, 1.0000001), Vec3::ZERO, Vec3::new(0.0, 6.0811507e-13, 2.697998));
+    let ray = Ray::with_interval(
+        Vec3::new(0.011676933, 0.01239654, 1.3618666),
+        Vec3::new(-1.671254e23, -1.7742473e23, -1.8416633e23),
+        f32::NEG_INFINITY,
+        f32::INFINITY,
+    );
+    assert!(hit_in_box(&sliver, &ray).is_some(), "the edge test accepts it");
+    let meshes = [
+        (
+            vec![
+                Vec3::new(-0.0012425181, -0.0012425181, -0.0012425181),
+                Vec3::new(-0.0012425181, 6.767032e-5, 0.0),
+                Vec3::new(-2.8432908e-7, -0.0014551962, -0.0012425181),
+                Vec3::new(-0.0021572048, 0.006186432, -0.005325199),
+            ],
+            [2, 3, 0],
+            Ray::with_interval(
+                Vec3::new(459.51874, 986.51086, -597.9715),
+                Vec3::new(-7.671939e26, -1.6470308e27, 9.9834126e26),
+                f32::NEG_INFINITY,
+                f32::INFINITY,
+            ),
+        ),
+        (
+            vec![
+                Vec3::new(-3.7077756e-5, -0.0014889209, 0.0012089008),
+                Vec3::new(-21450.195, -2.3383788e-37, 7.5439454e-13),
+                Vec3::new(0.0014999888, -0.0068422295, -0.004203898),
+            ],
+            [0, 1, 2],
+            Ray::with_interval(
+                Vec3::new(-10712.376, 12.665151, 12.666665),
+                Vec3::new(-1.3811767e-29, -1.3757277e-29, -1.3757277e-29),
+                f32::NEG_INFINITY,
+                f32::INFINITY,
+            ),
+        ),
+    ];
+    for (positions, tri, ray) in meshes {
+        let mesh = TriangleMesh::new(positions, vec![tri]).unwrap();
+        let hit = every_accel_hits(&mesh, &ray);
+        let excess = box_excess(&mesh, &ray, hit.t);
+        assert!(excess <= 4.0, "{excess:.1} tolerances outside {:?}: {hit:?}", mesh.bounds());
+    }
+}
+
+/// `shapes` fuzz target (`crash-e7108072…`): a sliver 3.6·10⁻⁴³ high, the ray
+/// grazing its plane 2·10⁻³ beside it. Its sheared edge functions are products of
+/// 10⁻³ and 10⁻⁴³, which underflowed f32 to 0 or to the least subnormal with
+/// either sign, and the edge test accepted the ray; below 2⁻¹⁰⁰ they are now
+/// formed in f64 (exact), and it misses.
+#[test]
+fn subnormal_edge_functions_are_formed_in_f64() {
+    let sliver =
+        Triangle::new(Vec3::new(0.0, 0.0, 4.352845e-39), Vec3::new(0.0, 3.57e-43, 0.0), Vec3::new(1.0000001, 0.0, 0.0));
+    let ray = Ray::new(Vec3::new(0.0, 1.8e-43, 2.2510989), Vec3::new(-1.9540786e-33, 0.0, -2.251099e-30));
+    assert_eq!(hit_in_box(&sliver, &ray), None);
+    // The same sliver hit: a ray through its middle along −z.
+    let ray = Ray::new(Vec3::new(0.25, 1.0e-43, 1.0), Vec3::new(0.0, 0.0, -1.0));
+    let hit = hit_in_box(&sliver, &ray).expect("through the middle");
+    // y = 1.0·10⁻⁴³ is 71 least subnormals, the sliver's height 255 of them.
+    assert!((hit.v as f64 - 0.25).abs() < 1e-6 && (hit.u as f64 - 71.0 / 255.0).abs() < 1e-6, "{hit:?}");
+}
+
+/// `shapes` fuzz target (`crash-36d15196…`, `crash-7dca7372…`): polygons not
+/// planar to f32, 4·10⁵ and 3·10⁴ long, whose Newell plane leaves their vertices'
+/// box where a ray meets it (6.4 and 57.9 tolerances beside it). The inside test
+/// still sees the plane point; the reported t is clamped into the box.
+#[test]
+fn polygon_hits_are_clamped_into_their_box() {
+    let cases = [
+        (
+            vec![
+                Vec3::new(-1.1754944e-38, -425024.4, 6.081176e-13),
+                Vec3::new(0.003057808, 0.003057808, 0.003057808),
+                Vec3::new(1.1898086e-5, 0.0, 0.0),
+                Vec3::new(1.0000001, -2.441e-42, -2.4414062e-15),
+                Vec3::new(-2.7669967e-7, -0.006532326, 0.0039675967),
+                Vec3::new(-0.0050492156, -0.0050492156, -0.0050492156),
+                Vec3::new(-0.0050492156, -0.0050492156, -0.0050492156),
+            ],
+            Ray::new(Vec3::new(0.0, -212512.2, -0.0005408095), Vec3::new(-1.5672805e-24, 0.0, 0.0)),
+        ),
+        (
+            vec![
+                Vec3::new(1.0, 0.0, 32833.0),
+                Vec3::new(-2.4442803e-5, -1.7276103e-5, -0.00072675146),
+                Vec3::new(-0.6314402, -0.107002966, -0.10739505),
+                Vec3::new(0.075441726, -0.10668558, -0.10739505),
+                Vec3::new(0.507828, 0.2570951, -0.6609276),
+            ],
+            Ray::new(Vec3::ZERO, Vec3::new(1.2266394, -1.8688661, 16.417774)),
+        ),
+    ];
+    for (vertices, ray) in cases {
+        let polygon = Polygon::with_rule(&vertices, FillRule::NonZero).unwrap();
+        assert!(hit_in_box(&polygon, &ray).is_some(), "its inside test accepts it");
+    }
+}
+
+/// `shapes` fuzz target (`crash-23ce6340…`): a general quadric clipped to the
+/// single point 0, 15 units from its centre, and a ray along −y from 7.3·10⁻⁹
+/// above it. t = tc + σ, about the ray's point nearest the centre, cancelled to
+/// 0 (the hit point the origin); it is now clamped to the ray's slab interval
+/// with the bounds, which pins it to the point.
+#[test]
+fn quadric_clipped_to_a_point_gets_its_t() {
+    let k = [0.002197265625, 0.0, 0.0, 0.0, 3717.7734375, 1.265625, -1.5241699801873754e-27, 0.030517578125, 0.0, 0.0];
+    let q = Quadric::new(k, Some(Aabb::new(Vec3::ZERO, Vec3::ZERO))).unwrap();
+    let ray = Ray::with_interval(
+        Vec3::new(0.0, 7.3183593e-9, 0.0),
+        Vec3::new(0.0, -1.1274579e19, 0.0),
+        -0.055415038,
+        1.636612e37,
+    );
+    assert!(hit_in_box(&q, &ray).is_some(), "the point is on the quadric");
 }

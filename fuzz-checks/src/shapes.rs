@@ -97,11 +97,13 @@ pub fn subject(u: &mut Unstructured) -> Result<Option<Subject>> {
         3 => {
             barycentric = true;
             let v = [point(u, center, scale)?, point(u, center, scale)?, point(u, center, scale)?];
+            detail = format!(", vertices {v:?}");
             Some(Box::new(Triangle::new(v[0], v[1], v[2])))
         }
         4..=6 => {
             let n = u.int_in_range(3usize..=8)?;
             let vs = outline(u, n, center, scale)?;
+            detail = format!(", vertices {vs:?}");
             match kind {
                 4 => ConvexPolygon::new(&vs).ok().map(|s| Box::new(s) as _),
                 5 => Polygon::with_rule(&vs, FillRule::EvenOdd).ok().map(|s| Box::new(s) as _),
@@ -175,6 +177,7 @@ pub fn subject(u: &mut Unstructured) -> Result<Option<Subject>> {
             } else {
                 None
             };
+            detail = format!(", coefficients {c:?}, clip {clip:?}");
             Quadric::new(c, clip).map(|s| Box::new(s) as _)
         }
     };

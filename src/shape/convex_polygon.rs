@@ -2,7 +2,7 @@
 //! check that the point lies on the inner side of every edge.
 
 use super::Shape;
-use super::planar::{Projection, newell_normal, planar_spawn_error, ray_plane_t, signed_area2};
+use super::planar::{Projection, newell_normal, planar_spawn_error, ray_plane_t, signed_area2, t_in_box};
 use crate::{Aabb, Hit, Ray};
 use alloc::vec::Vec;
 use glam::{Vec2, Vec3};
@@ -140,7 +140,10 @@ impl ConvexPolygon {
     fn hit_t(&self, ray: &Ray) -> Option<(f32, Vec2)> {
         let t = ray_plane_t(ray, self.vertices[0], self.normal)?;
         let p = self.projection.apply(ray.at(t));
-        self.contains_projected(p).then_some((t, p))
+        if !self.contains_projected(p) {
+            return None;
+        }
+        Some((t_in_box(ray, t, &self.bounds)?, p))
     }
 }
 

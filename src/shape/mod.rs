@@ -7,6 +7,7 @@
 
 pub(crate) mod axial;
 mod bounding_sphere;
+mod box_clamp;
 mod cone;
 mod convex_polygon;
 mod cylinder;

@@ -1,7 +1,8 @@
 //! What the planar shapes share: the ray–plane parameter and the projection of a
 //! plane onto its dominant coordinate plane for 2D inside tests.
 
-use crate::Ray;
+use super::box_clamp::clamp_t_to_box;
+use crate::{Aabb, Ray};
 use glam::{Vec2, Vec3};
 
 /// The ray parameter where `ray` meets the plane through `point` with normal
@@ -38,6 +39,22 @@ pub(crate) fn ray_plane_t(ray: &Ray, point: Vec3, normal: Vec3) -> Option<f32> {
         }
         (n.dot(point.as_dvec3() - ray.origin.as_dvec3()) / denom) as f32
     };
+    ray.contains(t).then_some(t)
+}
+
+/// A bounded planar shape's hit t, `t` (from [`ray_plane_t`], its plane point
+/// accepted by the shape's inside test), clamped to the ray's slab interval with
+/// the shape's box ([`clamp_t_to_box`]); `None` if that moves it out of the ray's
+/// interval. The plane through one vertex with the f32 unit normal leaves the
+/// vertices' box by the normal's rounding times the shape's extent, and further
+/// for a polygon not planar to f32 (fuzzed: a polygon 4·10⁵ long, its hit 6
+/// tolerances beside its box; a ray from the origin, 58). The inside test must
+/// see the plane point, not the clamped one: a ray that meets the plane beside the
+/// shape can cross its box elsewhere, above a point of the outline.
+#[inline]
+pub(crate) fn t_in_box(ray: &Ray, t: f32, bounds: &Aabb) -> Option<f32> {
+    let o = ray.origin.as_dvec3();
+    let t = clamp_t_to_box(bounds.min.as_dvec3() - o, bounds.max.as_dvec3() - o, ray.dir.as_dvec3(), t as f64) as f32;
     ray.contains(t).then_some(t)
 }
 

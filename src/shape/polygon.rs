@@ -4,7 +4,7 @@
 
 use super::Shape;
 use super::convex_polygon::{PlanarPolygon, PolygonError, pad, validate_planar};
-use super::planar::{Projection, planar_spawn_error, ray_plane_t};
+use super::planar::{Projection, planar_spawn_error, ray_plane_t, t_in_box};
 use crate::{Aabb, Hit, Ray};
 use alloc::vec::Vec;
 use glam::{Vec2, Vec3};
@@ -80,7 +80,10 @@ impl Polygon {
     fn hit_t(&self, ray: &Ray) -> Option<(f32, Vec2)> {
         let t = ray_plane_t(ray, self.vertices[0], self.normal)?;
         let p = self.projection.apply(ray.at(t));
-        self.contains_projected(p).then_some((t, p))
+        if !self.contains_projected(p) {
+            return None;
+        }
+        Some((t_in_box(ray, t, &self.bounds)?, p))
     }
 }
 

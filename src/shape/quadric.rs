@@ -2,6 +2,7 @@
 
 use super::Shape;
 use super::bounding_sphere::BoundingSphere;
+use super::box_clamp::clamp_t_to_box;
 use super::implicit::{Implicit, normal_from_gradient, normal_from_gradient_f64};
 use crate::numeric::{Real, solve_quadratic_half_b_f64};
 use crate::{Aabb, Hit, Ray};
@@ -246,8 +247,16 @@ impl Quadric {
         let h = o.dot(ad) + 0.5 * self.b.dot(d);
         let c = self.g(o);
         let (s0, s1) = solve_quadratic_half_b_f64(a, h, c)?;
+        // The bounds in the ray's frame, for the clamp below.
+        let (lo, hi) =
+            (self.bounds.min.as_dvec3() - ray.origin.as_dvec3(), self.bounds.max.as_dvec3() - ray.origin.as_dvec3());
         for sigma in [s0, s1] {
-            let t = ((tc + sigma) * k) as f32;
+            // t clamped to the ray's slab interval with the bounds (box_clamp.rs):
+            // tc + σ cancels where the hit is far nearer the origin than the point
+            // of the ray closest to the centre (fuzzed: a quadric clipped to the
+            // single point 0, 15 units from its centre, seen from 7.3·10⁻⁹ away,
+            // got t = 0, the origin as its hit point).
+            let t = clamp_t_to_box(lo, hi, ray.dir.as_dvec3(), (tc + sigma) * k) as f32;
             if !ray.contains(t) {
                 continue;
             }

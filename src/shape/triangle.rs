@@ -10,6 +10,8 @@
 //! are recomputed in f64, where the products are exact.
 
 use super::Shape;
+use super::box_clamp::clamp_t_to_box;
+use crate::numeric::Real;
 use crate::{Aabb, Hit, Ray};
 use glam::{DVec3, Vec3};
 
@@ -106,12 +108,21 @@ impl WatertightRay {
         let mut e0 = cx * by - cy * bx; // opposite v0
         let mut e1 = ax * cy - ay * cx; // opposite v1
         let mut e2 = bx * ay - by * ax; // opposite v2
-        if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
-            // f32·f32 is exact in f64: the sign of each edge function is then exact.
-            let f = |p: f32, q: f32, r: f32, s: f32| (p as f64 * q as f64 - r as f64 * s as f64) as f32;
-            e0 = f(cx, by, cy, bx);
-            e1 = f(ax, cy, ay, cx);
-            e2 = f(bx, ay, by, ax);
+        // 2⁻¹⁰⁰: below it a product may have underflowed f32 (it then carries up to
+        // 2⁻¹⁵⁰ absolute, any relative error), so an edge function's sign says nothing
+        // (fuzzed: a sliver 10⁻⁴³ high seen at a grazing angle from 2·10⁻³ beside it
+        // was accepted on products of 10⁻⁴⁶ rounded to 0 or to the least subnormal).
+        const TINY: f32 = 7.888_609e-31;
+        if e0.abs() < TINY || e1.abs() < TINY || e2.abs() < TINY {
+            // f32·f32 is exact in f64 and cannot underflow there: the sign of each
+            // edge function is then exact. Scaled by one power of two to bring the
+            // largest into [1, 2) before rounding to f32, so that the ratios (u, v)
+            // keep their bits; a shared edge gets exactly opposite values in both
+            // triangles, and whichever rounds to 0 only counts as on the edge.
+            let f = |p: f32, q: f32, r: f32, s: f32| p as f64 * q as f64 - r as f64 * s as f64;
+            let (f0, f1, f2) = (f(cx, by, cy, bx), f(ax, cy, ay, cx), f(bx, ay, by, ax));
+            let scale = f0.abs().max(f1.abs()).max(f2.abs()).pow2_recip();
+            (e0, e1, e2) = ((f0 * scale) as f32, (f1 * scale) as f32, (f2 * scale) as f32);
         }
         if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
             return None;
@@ -131,16 +142,13 @@ impl WatertightRay {
             let det = det as f64;
             ((e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
         };
-        let t = match self.plane_t::<KZ>(v0, v1, v2) {
-            Some(t) => t,
-            None => {
-                // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
-                // that sum underflows (tiny triangles, very long directions) even when t
-                // itself is a normal float, and then rounds to a wrong t, even to 0.
-                let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
-                e0 * inv_det * az + u * bz + v * cz
-            }
-        };
+        let t = self.hit_t(v0, v1, v2, || {
+            // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
+            // that sum underflows (tiny triangles, very long directions) even when t
+            // itself is a normal float, and then rounds to a wrong t, even to 0.
+            let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
+            e0 * inv_det * az + u * bz + v * cz
+        });
         if !(t > self.t_min && t < self.t_max) {
             return None;
         }
@@ -148,8 +156,8 @@ impl WatertightRay {
     }
 
     /// The hit's t from the triangle's plane in f64, t = n·(v − o) / n·d, or
-    /// `None` where the plane is not determined in f64 (a cap sliver, or the ray
-    /// in the plane: see below).
+    /// `watertight_t()` where the plane is not determined in f64 (a cap sliver, or
+    /// the ray in the plane: see below); either clamped to the triangle's box.
     ///
     /// Why not the barycentric average of the sheared depths: that t carries the
     /// f32 translation to the origin (u·‖vᵢ − o‖ per coordinate) times the depth
@@ -162,7 +170,7 @@ impl WatertightRay {
     /// in every accelerator alike (they all call this test), so closest-hit orders
     /// hits by this t everywhere.
     #[inline(always)]
-    fn plane_t<const KZ: usize>(&self, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<f32> {
+    fn hit_t(&self, v0: Vec3, v1: Vec3, v2: Vec3, watertight_t: impl FnOnce() -> f32) -> f32 {
         let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
         // n from the two shorter edges, at the vertex opposite the longest one
         // (the largest angle, ≥ 60°): the same exact normal from any vertex, but
@@ -193,33 +201,32 @@ impl WatertightRay {
         // roundings. Squared lengths of f32 data cannot overflow or underflow f64.
         let d = self.dir.as_dvec3();
         let den = n.dot(d);
-        if den * den < l1l2 * d.length_squared() * (1.0 / 18_446_744_073_709_551_616.0) {
-            return None;
-        }
         let o = self.origin.as_dvec3();
-        // The plane's offset from the vertex nearest the origin: n·(v − o) is the
-        // same for every vertex, but its rounding grows with ‖v − o‖ (fuzzed: a
-        // ray from a vertex, t_min > 0, got t = 91 of rounding noise from the far
-        // vertex, where the true t is 0).
         let (pa, pb, pc) = (a - o, b - o, c - o);
-        let (da, db, dc) = (pa.length_squared(), pb.length_squared(), pc.length_squared());
-        let near = if da <= db && da <= dc {
-            pa
-        } else if db <= dc {
-            pb
+        let t = if den * den < l1l2 * d.length_squared() * (1.0 / 18_446_744_073_709_551_616.0) {
+            watertight_t() as f64
         } else {
-            pc
+            // The plane's offset from the vertex nearest the origin: n·(v − o) is the
+            // same for every vertex, but its rounding grows with ‖v − o‖ (fuzzed: a
+            // ray from a vertex, t_min > 0, got t = 91 of rounding noise from the far
+            // vertex, where the true t is 0).
+            let (da, db, dc) = (pa.length_squared(), pb.length_squared(), pc.length_squared());
+            let near = if da <= db && da <= dc {
+                pa
+            } else if db <= dc {
+                pb
+            } else {
+                pc
+            };
+            n.dot(near) / den
         };
-        // Every point of the triangle lies between the vertices' depths (their t
-        // along the dominant axis): a plane crossing beyond them is one the edge
-        // test accepted within its rounding, and the nearest point of the range
-        // is the closest to the triangle (fuzzed: a ray 10⁻⁸ off an edge's line,
-        // its plane t 10¹⁹, twice the vertices' depths).
-        let (lo, hi) = (pa[KZ].min(pb[KZ]).min(pc[KZ]), pa[KZ].max(pb[KZ]).max(pc[KZ]));
-        // Division is monotone: the quotients' range is that of (lo, hi) / d_kz.
-        let (z0, z1) = (lo / d[KZ], hi / d[KZ]);
-        let t = (n.dot(near) / den).clamp(z0.min(z1), z0.max(z1));
-        Some(t as f32)
+        // Every point of the triangle lies in its box: a t beyond the ray's slab
+        // interval is one the edge test accepted within its rounding, or a grazing
+        // ray's (fuzzed: a ray 10⁻⁸ off an edge's line, its plane t 10¹⁹, twice the
+        // vertices' depths; a triangle seen from 10⁴ sizes away, its plane point 22
+        // tolerances beside the box; a sliver of aspect 10¹², whose plane f64 does
+        // not determine, its watertight t 50% off).
+        clamp_t_to_box(pa.min(pb).min(pc), pa.max(pb).max(pc), d, t) as f32
     }
 }
 
