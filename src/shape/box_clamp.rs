@@ -13,8 +13,12 @@
 use glam::DVec3;
 
 /// `t` clamped to the slab interval of the ray `o + t·d` with the box `[lo, hi]`,
-/// both corners given relative to the origin (`lo − o`, `hi − o`, in f64). Axes
-/// where `d` is 0 constrain nothing (t cannot move the point along them).
+/// both corners given relative to the origin (`lo − o`, `hi − o`, in f64), and
+/// the direction by its reciprocal `inv_d = 1/d` (formed once per ray; axes
+/// where `d` is 0, `inv_d` infinite, constrain nothing: t cannot move the point
+/// along them). Multiplying by a constant is monotone, so each slab's two
+/// quotients keep the corners' order; the interval holds the exact t up to f64
+/// rounding, far below the f32 result's.
 ///
 /// Where the slabs' intervals do not overlap (the shape's test accepted a ray
 /// that passes beside the box, within that test's rounding), the t where the
@@ -22,25 +26,29 @@ use glam::DVec3;
 /// first it leaves: with entry `a` on an axis of slope `|d_i|` and exit `b < a` on
 /// one of slope `|d_j|`, the distances `|d_i|·(a − t)` and `|d_j|·(t − b)` are equal at
 /// `t = (|d_i|·a + |d_j|·b) / (|d_i| + |d_j|)`.
-#[inline]
-pub(crate) fn clamp_t_to_box(lo: DVec3, hi: DVec3, d: DVec3, t: f64) -> f64 {
+#[inline(always)]
+pub(crate) fn clamp_t_to_box(lo: DVec3, hi: DVec3, inv_d: DVec3, t: f64) -> f64 {
     let (mut enter, mut leave) = (f64::NEG_INFINITY, f64::INFINITY);
-    let (mut w_enter, mut w_leave) = (0.0, 0.0);
+    let (mut inv_enter, mut inv_leave) = (1.0, 1.0);
     for k in 0..3 {
-        let dk = d[k];
-        if dk == 0.0 {
+        let ik = inv_d[k];
+        if ik.is_infinite() {
             continue;
         }
-        // Division is monotone, so the quotients keep the corners' order.
-        let (t0, t1) = if dk > 0.0 { (lo[k] / dk, hi[k] / dk) } else { (hi[k] / dk, lo[k] / dk) };
+        let (t0, t1) = if ik > 0.0 { (lo[k] * ik, hi[k] * ik) } else { (hi[k] * ik, lo[k] * ik) };
         if t0 > enter {
-            (enter, w_enter) = (t0, dk.abs());
+            (enter, inv_enter) = (t0, ik.abs());
         }
         if t1 < leave {
-            (leave, w_leave) = (t1, dk.abs());
+            (leave, inv_leave) = (t1, ik.abs());
         }
     }
-    if enter <= leave { t.clamp(enter, leave) } else { (w_enter * enter + w_leave * leave) / (w_enter + w_leave) }
+    if enter <= leave {
+        t.clamp(enter, leave)
+    } else {
+        // |d_i| = 1/|inv_i|: the weighted mean above, multiplied through by both.
+        (enter * inv_leave + leave * inv_enter) / (inv_enter + inv_leave)
+    }
 }
 
 #[cfg(test)]
@@ -52,11 +60,11 @@ mod tests {
     fn a_t_inside_the_box_is_kept_and_one_beyond_it_is_moved_to_its_face() {
         let (lo, hi) = (DVec3::new(1.0, -1.0, -1.0), DVec3::new(3.0, 1.0, 1.0));
         let d = DVec3::new(2.0, 0.0, 0.0);
-        assert_eq!(clamp_t_to_box(lo, hi, d, 1.0), 1.0);
-        assert_eq!(clamp_t_to_box(lo, hi, d, 7.0), 1.5);
-        assert_eq!(clamp_t_to_box(lo, hi, d, -7.0), 0.5);
+        assert_eq!(clamp_t_to_box(lo, hi, d.recip(), 1.0), 1.0);
+        assert_eq!(clamp_t_to_box(lo, hi, d.recip(), 7.0), 1.5);
+        assert_eq!(clamp_t_to_box(lo, hi, d.recip(), -7.0), 0.5);
         // Going the other way, the same box is behind the origin.
-        assert_eq!(clamp_t_to_box(lo, hi, -d, 0.0), -0.5);
+        assert_eq!(clamp_t_to_box(lo, hi, (-d).recip(), 0.0), -0.5);
     }
 
     #[test]
@@ -65,7 +73,7 @@ mod tests {
         // t = −1 and enters the y slab at t = 0; nearest (max norm) at t = −0.5,
         // the point (1.5, −0.5), half a unit from the corner (1, 0) on each axis.
         let (lo, hi) = (DVec3::new(-2.0, 0.0, -1.0), DVec3::new(-1.0, 1.0, 1.0));
-        let t = clamp_t_to_box(lo, hi, DVec3::new(1.0, 1.0, 0.0), 5.0);
+        let t = clamp_t_to_box(lo, hi, DVec3::new(1.0, 1.0, 0.0).recip(), 5.0);
         assert_eq!(t, -0.5);
     }
 
@@ -75,7 +83,7 @@ mod tests {
         // −y from 7.3·10⁻⁹ above it; its t cancelled to 0.
         let o = DVec3::new(0.0, 7.3183593e-9, 0.0);
         let d = DVec3::new(0.0, -1.1274579e19, 0.0);
-        let t = clamp_t_to_box(-o, -o, d, 0.0);
+        let t = clamp_t_to_box(-o, -o, d.recip(), 0.0);
         assert!(((o + d * t).length()) < 1e-24, "{t}");
     }
 }

@@ -54,7 +54,8 @@ pub(crate) fn ray_plane_t(ray: &Ray, point: Vec3, normal: Vec3) -> Option<f32> {
 #[inline]
 pub(crate) fn t_in_box(ray: &Ray, t: f32, bounds: &Aabb) -> Option<f32> {
     let o = ray.origin.as_dvec3();
-    let t = clamp_t_to_box(bounds.min.as_dvec3() - o, bounds.max.as_dvec3() - o, ray.dir.as_dvec3(), t as f64) as f32;
+    let t = clamp_t_to_box(bounds.min.as_dvec3() - o, bounds.max.as_dvec3() - o, ray.dir.as_dvec3().recip(), t as f64)
+        as f32;
     ray.contains(t).then_some(t)
 }
 

@@ -250,13 +250,14 @@ impl Quadric {
         // The bounds in the ray's frame, for the clamp below.
         let (lo, hi) =
             (self.bounds.min.as_dvec3() - ray.origin.as_dvec3(), self.bounds.max.as_dvec3() - ray.origin.as_dvec3());
+        let inv_dir = ray.dir.as_dvec3().recip();
         for sigma in [s0, s1] {
             // t clamped to the ray's slab interval with the bounds (box_clamp.rs):
             // tc + σ cancels where the hit is far nearer the origin than the point
             // of the ray closest to the centre (fuzzed: a quadric clipped to the
             // single point 0, 15 units from its centre, seen from 7.3·10⁻⁹ away,
             // got t = 0, the origin as its hit point).
-            let t = clamp_t_to_box(lo, hi, ray.dir.as_dvec3(), (tc + sigma) * k) as f32;
+            let t = clamp_t_to_box(lo, hi, inv_dir, (tc + sigma) * k) as f32;
             if !ray.contains(t) {
                 continue;
             }

@@ -20,6 +20,8 @@ use glam::{DVec3, Vec3};
 pub struct WatertightRay {
     origin: Vec3,
     dir: Vec3,
+    /// 1/dir in f64, for the clamp of t to the triangle's box.
+    inv_dir: DVec3,
     kx: usize,
     kz: usize,
     sx: f32,
@@ -58,6 +60,7 @@ impl WatertightRay {
         Some(WatertightRay {
             origin: ray.origin,
             dir: d,
+            inv_dir: d.as_dvec3().recip(),
             kx,
             kz,
             sx: d[kx] * sz,
@@ -226,7 +229,7 @@ impl WatertightRay {
         // vertices' depths; a triangle seen from 10⁴ sizes away, its plane point 22
         // tolerances beside the box; a sliver of aspect 10¹², whose plane f64 does
         // not determine, its watertight t 50% off).
-        clamp_t_to_box(pa.min(pb).min(pc), pa.max(pb).max(pc), d, t) as f32
+        clamp_t_to_box(pa.min(pb).min(pc), pa.max(pb).max(pc), self.inv_dir, t) as f32
     }
 }
 
