@@ -778,3 +778,86 @@ fn quadric_clipped_to_a_point_gets_its_t() {
     );
     assert!(hit_in_box(&q, &ray).is_some(), "the point is on the quadric");
 }
+
+/// `shapes` fuzz target, 10-minute run on ca18646 (`crash-ca607eaf…` and five
+/// more polygons, `crash-e5b79425…` a convex polygon, `crash-70bf1487…` a mesh):
+/// rays from 10¹⁴..10³⁶ away that the f32 inside or edge test accepts beside the
+/// shape's box. Where the ray's slab intervals with the box are disjoint, the
+/// clamp took the t nearest the box between the last slab entered and the first
+/// left, ignoring the third axis: 1.7·10⁷ tolerances beside the box in it. The
+/// max-norm nearest t now weighs all three axes (`box_clamp::nearest_beside`).
+#[test]
+fn hits_beside_the_box_get_the_nearest_point_of_all_three_axes() {
+    let polygon = Polygon::with_rule(
+        &[
+            Vec3::new(0.015372191, -0.0041211545, -0.011251035),
+            Vec3::new(0.008667281, -0.015891999, 0.007224718),
+            Vec3::new(-0.015881272, 0.0088214725, 0.007059801),
+            Vec3::new(-0.0039402572, 0.01532276, -0.0113825025),
+            Vec3::new(0.01344606, 0.00064851006, -0.01409457),
+        ],
+        FillRule::EvenOdd,
+    )
+    .unwrap();
+    let ray = Ray::new(
+        Vec3::new(0.0, -699609400000000.0, -4.3247073e28),
+        Vec3::new(-3.032715e-10, 6.9960935e-16, 0.043247074),
+    );
+    hit_in_box(&polygon, &ray);
+    let positions = vec![
+        Vec3::new(-6.9360435e-29, -5.3605335e-29, 2.3824595e-29),
+        Vec3::new(-1.1746194e-28, 4.254066e-29, 4.272691e-29),
+        Vec3::new(1.6344249e-31, 0.0, 0.0),
+        Vec3::new(2.9765106e29, 0.0, 0.0),
+        Vec3::new(0.0, 1.0000001, -8.808137e-5),
+    ];
+    let mesh = TriangleMesh::new(positions, vec![[3, 2, 4], [2, 3, 1], [0, 3, 4], [2, 1, 0], [0, 4, 2]]).unwrap();
+    let ray = Ray::new(Vec3::new(-4.7060546e-30, -0.0, -2.441e-42), Vec3::new(2.65e-43, -3.97949e-40, -6.3010257e28));
+    hit_in_box(&mesh, &ray);
+}
+
+/// `shapes` fuzz target, the same run (`crash-53a667cd…` and five more): a
+/// triangle with a vertex at −f32::MAX, its sheared determinant 2.9·10³⁸, whose
+/// reciprocal 3.5·10⁻³⁹ is subnormal and keeps 17 bits: u = 1 + 2⁻²², v = 4·10⁻⁹.
+/// Beyond 2¹²⁶ the ratios are now formed in f64.
+#[test]
+fn barycentrics_of_a_determinant_beyond_2_126_stay_in_range() {
+    let tri = Triangle::new(Vec3::new(0.0, 0.0, -f32::MAX), Vec3::ZERO, Vec3::new(0.42004722, 0.42004722, 0.42004722));
+    let ray = Ray::new(
+        Vec3::new(-0.041288193, 0.041383855, -0.00046469766),
+        Vec3::new(0.04122949, -0.041325014, 0.00046403692),
+    );
+    let hit = tri.intersect(&ray).expect("through the vertex at the origin");
+    let (u, v) = (hit.u as f64, hit.v as f64);
+    assert!(u >= 0.0 && v >= 0.0 && u + v <= 1.0 + 4.0 / (1u64 << 24) as f64, "{hit:?}");
+}
+
+/// `accel` fuzz target, the same run (`crash-5b61dfcd…` and six more): rays
+/// 2·10⁻⁴² beside a vertex, which brute force reported as hits and the
+/// accelerators, pruning by boxes, did not. The edge functions below 2⁻¹⁰⁰ are
+/// formed in f64 (exact signs) and scaled to put the largest in [1, 2); two of
+/// ±9·10⁻³⁵ beside one of 3·10¹⁵ rounded to 0 there, and the sign test read a
+/// hit on the vertex. The signs now decide in f64, before the scaling.
+#[test]
+fn edge_functions_far_below_the_largest_keep_their_signs() {
+    let tri = Triangle::new(
+        Vec3::new(-206408130.0, -174447490.0, -209760750.0),
+        Vec3::new(-127739980.0, -95779336.0, -131092600.0),
+        Vec3::new(117458810000000.0, -2.441e-42, -2.441e-42),
+    );
+    let ray = Ray::new(Vec3::ZERO, Vec3::new(1.1745881e-16, -0.0, -0.0));
+    assert_eq!(tri.intersect(&ray), None);
+    assert!(!tri.occluded(&ray));
+    // Aimed at the vertex itself, it is hit.
+    let ray = Ray::new(Vec3::new(0.0, -2.441e-42, -2.441e-42), Vec3::new(1.0, 0.0, 0.0));
+    assert!(tri.intersect(&ray).is_some());
+}
+
+/// `optics` fuzz target, the same run (`crash-cc749d87…`): η = 4.9·10⁸ at
+/// normal incidence. η·i + (η·cos θ₁ − cos θ₂)·n cancelled two terms of 4.9·10⁸ to
+/// the zero vector; η·(i + cos θ₁·n) − cos θ₂·n forms the tangential part first.
+#[test]
+fn refraction_with_a_huge_index_ratio_goes_straight_through() {
+    let t = refract(Vec3::new(-0.0, 0.0, 1.0), Vec3::new(-0.0, -0.0, -1.0), 909805.75, 0.0018486329).unwrap();
+    assert_eq!(t, Vec3::new(0.0, 0.0, 1.0));
+}

@@ -287,10 +287,14 @@ fn check_scene(scene: &Scene) -> Result<(), TestCaseError> {
                     name,
                     (x - x_ref).length()
                 );
-                // Newell's normal of the rounded vertices tilts by about their
-                // rounding over the size, u·(‖T‖ + L)/L (seen up to 1.2× that);
-                // 4× that, plus the final normalisation.
-                let n_tol = 4.0 * U * (pl.origin.length() + pl.size) / pl.size + 4.0 * U;
+                // Newell's normal of the rounded vertices: moving vertex i by δᵢ
+                // changes the vector area N = ½Σ vᵢ × vᵢ₊₁ by ½Σ δᵢ × (vᵢ₊₁ − vᵢ₋₁),
+                // at most δ·P (P the perimeter), so it tilts by at most δ·P/A, with
+                // δ ≤ u·(‖T‖ + L) the vertices' rounding; twice that, plus the final
+                // normalisation. (δ/L, the bound of a round shape, failed on a
+                // skinny triangle: 4.8·10⁻⁶ against 4.4·10⁻⁶.)
+                let (perimeter, area) = perimeter_and_area(&pl.local);
+                let n_tol = 2.0 * U * (pl.origin.length() + pl.size) * perimeter / area + 4.0 * U;
                 let n_err = (h.normal.as_dvec3() - n_expected).length();
                 prop_assert!(n_err <= n_tol, "normal {} vs {n_expected}: {n_err:e} > {n_tol:e}", h.normal);
             }
@@ -447,4 +451,12 @@ fn disagreements_stay_within_the_band() {
 #[ignore = "large measurement (4e7 rays, ~90 s): run in release with --ignored --nocapture"]
 fn measure_band_large() {
     assert_within_band(&measure(1_000_000));
+}
+
+/// The perimeter and the (unsigned) area of a polygon.
+fn perimeter_and_area(v: &[DVec2]) -> (f64, f64) {
+    let n = v.len();
+    let perimeter = (0..n).map(|i| (v[(i + 1) % n] - v[i]).length()).sum();
+    let area = 0.5 * (0..n).map(|i| v[i].perp_dot(v[(i + 1) % n])).sum::<f64>().abs();
+    (perimeter, area)
 }

@@ -110,6 +110,19 @@ pub fn compare_all<P: Primitives>(prims: &P, rays: &[Ray]) {
             let name = kind.name();
             match (want, got) {
                 (None, None) => {}
+                // Brute force's hit is certainly false: the exact ray misses the
+                // triangle's box. The f32 edge test, from an origin R away, accepts
+                // rays up to ~u·R²/L beside an edge of length L (kept: refusing
+                // them opens gaps between triangles), while the accelerators prune
+                // by boxes. A miss, or a genuine farther hit, is then the better
+                // answer.
+                (Some(w), g) if misses_box_for_certain(&prims.prim_bounds(w.prim as usize), ray) => {
+                    assert!(
+                        g.is_none_or(|g| g.t >= w.t && is_hit_at(prims, ray, g)),
+                        "{name}: ray {k} {ray:?}: {g:?} vs brute {w:?} (beside its box)"
+                    );
+                    continue;
+                }
                 (Some(w), Some(g)) => {
                     let same = w.t.to_bits() == g.t.to_bits() && w.prim == g.prim;
                     let tie = g.t >= w.t && g.t - w.t <= tie_tolerance(prims, ray, &w, &g) && is_hit_at(prims, ray, g);
@@ -120,6 +133,32 @@ pub fn compare_all<P: Primitives>(prims: &P, rays: &[Ray]) {
             assert_eq!(accel.occluded(prims, ray), want.is_some(), "{name}: ray {k} {ray:?}: occluded vs {want:?}");
         }
     }
+}
+
+/// Whether the exact ray (its f32 origin and direction, in f64) misses `b` by more
+/// than f64 rounding: its slab intervals are disjoint by more than 2⁻⁵⁰ of their
+/// ends (each end carries three roundings, 3·2⁻⁵³ relative), or it is parallel
+/// to an axis outside the box's slab there.
+fn misses_box_for_certain(b: &lancer::Aabb, ray: &Ray) -> bool {
+    let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+    let (lo, hi) = (b.min.as_dvec3() - o, b.max.as_dvec3() - o);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return false;
+    }
+    let (mut enter, mut leave) = (f64::from(ray.t_min), f64::from(ray.t_max));
+    for k in 0..3 {
+        if d[k] == 0.0 {
+            if lo[k] > 0.0 || hi[k] < 0.0 {
+                return true;
+            }
+            continue;
+        }
+        let inv = 1.0 / d[k];
+        let (t0, t1) = if inv > 0.0 { (lo[k] * inv, hi[k] * inv) } else { (hi[k] * inv, lo[k] * inv) };
+        enter = enter.max(t0);
+        leave = leave.min(t1);
+    }
+    enter - leave > (enter.abs() + leave.abs()) * (1.0 / (1u64 << 50) as f64)
 }
 
 /// How far an accelerator's t may lie beyond brute force's when it reports another

@@ -26,8 +26,8 @@ pub fn total_internal_reflection(cos_i: f32, n1: f32, n2: f32) -> bool {
 /// for non-positive or non-finite indices, and for non-finite directions (never a
 /// NaN or infinite result).
 ///
-/// t = η·i + (η·cos θ₁ − cos θ₂)·n with η = n₁/n₂ and n facing the incident side
-/// (pbrt-v4 §9.3). The result is unit and coplanar with `incident` and `normal`.
+/// t = η·(i + cos θ₁·n) − cos θ₂·n with η = n₁/n₂ and n facing the incident
+/// side (pbrt-v4 §9.3, its terms regrouped). The result is unit and coplanar with `incident` and `normal`.
 ///
 /// ```
 /// use lancer::{optics::refract, glam::Vec3};
@@ -56,7 +56,11 @@ pub fn refract(incident: Vec3, normal: Vec3, n1: f32, n2: f32) -> Option<Vec3> {
     }
     let cos_t = sqrt(1.0 - sin2_t);
     let eta = n1 / n2;
-    let t = incident * eta + n * (eta * cos_i - cos_t);
+    // η·(i + cos θ₁·n) − cos θ₂·n: the tangential part i + cos θ₁·n (of length
+    // sin θ₁) formed before it is scaled by η. The textbook η·i + (η·cos θ₁ −
+    // cos θ₂)·n adds two terms of size η that cancel to one of size 1 (fuzzed:
+    // η = 4.9·10⁸ at normal incidence gave the zero vector).
+    let t = (incident + n * cos_i) * eta - n * cos_t;
     // An infinite direction gets past the NaN checks as cos θ₁ = ∞ (sin²θ₂ = 0).
     t.is_finite().then_some(t)
 }

@@ -118,12 +118,18 @@ impl WatertightRay {
         const TINY: f32 = 7.888_609e-31;
         if e0.abs() < TINY || e1.abs() < TINY || e2.abs() < TINY {
             // f32·f32 is exact in f64 and cannot underflow there: the sign of each
-            // edge function is then exact. Scaled by one power of two to bring the
-            // largest into [1, 2) before rounding to f32, so that the ratios (u, v)
-            // keep their bits; a shared edge gets exactly opposite values in both
-            // triangles, and whichever rounds to 0 only counts as on the edge.
+            // edge function is then exact, and a shared edge gets exactly opposite
+            // values in both triangles. The signs decide here, in f64: scaled by one
+            // power of two to bring the largest into [1, 2) before rounding to f32
+            // (so that the ratios (u, v) keep their bits), an edge function 2⁻¹⁵⁰
+            // of the largest rounds to 0 (fuzzed: a ray 2·10⁻⁴² beside a vertex,
+            // its two edge functions ±9·10⁻³⁵ beside one of 3·10¹⁵, both rounded to
+            // 0 and read as a hit on the vertex).
             let f = |p: f32, q: f32, r: f32, s: f32| p as f64 * q as f64 - r as f64 * s as f64;
             let (f0, f1, f2) = (f(cx, by, cy, bx), f(ax, cy, ay, cx), f(bx, ay, by, ax));
+            if (f0 < 0.0 || f1 < 0.0 || f2 < 0.0) && (f0 > 0.0 || f1 > 0.0 || f2 > 0.0) {
+                return None;
+            }
             let scale = f0.abs().max(f1.abs()).max(f2.abs()).pow2_recip();
             (e0, e1, e2) = ((f0 * scale) as f32, (f1 * scale) as f32, (f2 * scale) as f32);
         }
@@ -137,20 +143,22 @@ impl WatertightRay {
             return None;
         }
         let inv_det = 1.0 / det;
-        let (u, v) = if inv_det.is_finite() {
-            (e1 * inv_det, e2 * inv_det)
+        let (w, u, v) = if inv_det.is_normal() {
+            (e0 * inv_det, e1 * inv_det, e2 * inv_det)
         } else {
-            // A subnormal det (a triangle of area ~10⁻⁴⁰ in the sheared frame): the
-            // ratios in f64, where 1/det is finite.
+            // A subnormal det (a triangle of area ~10⁻⁴⁰ in the sheared frame), whose
+            // 1/det overflows, or one beyond 2¹²⁶ (vertices near f32::MAX), whose
+            // 1/det is subnormal and keeps few bits (fuzzed: u = 1 + 2⁻²², v = 4·10⁻⁹
+            // from 1/det = 3.5·10⁻³⁹): the ratios in f64, where 1/det is normal.
             let det = det as f64;
-            ((e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
+            ((e0 as f64 / det) as f32, (e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
         };
         let t = self.hit_t(v0, v1, v2, || {
             // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
             // that sum underflows (tiny triangles, very long directions) even when t
             // itself is a normal float, and then rounds to a wrong t, even to 0.
             let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
-            e0 * inv_det * az + u * bz + v * cz
+            w * az + u * bz + v * cz
         });
         if !(t > self.t_min && t < self.t_max) {
             return None;

@@ -136,10 +136,17 @@ pub(super) fn walk(grid: &Grid, ray: &Ray, mut t_max: f32, mut visit: impl FnMut
         cell[a] = i;
     }
     let in_grid = |c: [i64; 3]| (0..3).all(|a| c[a] >= 0 && c[a] < l.res[a] as i64);
+    // Once the ray has left the grid along one axis, the upper bound of that
+    // crossing: the walk goes on only through crossings of other axes tied with it.
+    let mut t_out = f32::INFINITY;
+    // Whether `cell` is new (not after an axis left the grid).
+    let mut moved = true;
     loop {
-        counters::node_visit();
-        let Some(t) = visit(cell, grid.cell_refs(l.linear(cell))) else { return };
-        t_max = t;
+        if moved {
+            counters::node_visit();
+            let Some(t) = visit(cell, grid.cell_refs(l.linear(cell))) else { return };
+            t_max = t;
+        }
         // The axis crossed first (the lowest on ties).
         let a = if t_next[0] <= t_next[1] && t_next[0] <= t_next[2] {
             0
@@ -150,12 +157,29 @@ pub(super) fn walk(grid: &Grid, ray: &Ray, mut t_max: f32, mut visit: impl FnMut
         };
         let t_exit = t_next[a];
         // NaN-safe: an infinite exit (lower = NaN) also ends the walk.
-        if !(lower(t_exit) < t_max) {
+        if !(lower(t_exit) < t_max) || t_exit > t_out {
             return;
         }
-        // Near-ties: visit every cell reached by also stepping a subset of the tied axes.
         let tie = upper(t_exit);
         let tied = [0, 1, 2].map(|b| b != a && step[b] != 0 && t_next[b] <= tie);
+        let next = cell[a] as i64 + step[a] as i64;
+        if next < 0 || next >= l.res[a] as i64 {
+            // Leaving the grid along a. Another axis whose crossing is tied with
+            // this one may still cross several planes before the exact exit: from
+            // an origin far from the grid every plane of an axis can round to the
+            // same crossing (fuzzed: all z planes at one t from 6.6·10²⁸ away, tied
+            // with the exit through the y floor, the hit in a z cell further on).
+            // Those cells are walked too, the other axes' order kept (their own
+            // near-ties cover the cells this step's would have).
+            if !tied.iter().any(|&x| x) {
+                return;
+            }
+            t_out = t_out.min(tie);
+            t_next[a] = f32::INFINITY;
+            moved = false;
+            continue;
+        }
+        // Near-ties: visit every cell reached by also stepping a subset of the tied axes.
         if tied.iter().any(|&x| x) {
             for mask in 1u32..8 {
                 if (0..3).any(|b| mask & (1 << b) != 0 && !tied[b]) {
@@ -172,10 +196,7 @@ pub(super) fn walk(grid: &Grid, ray: &Ray, mut t_max: f32, mut visit: impl FnMut
                 }
             }
         }
-        let next = cell[a] as i64 + step[a] as i64;
-        if next < 0 || next >= l.res[a] as i64 {
-            return;
-        }
+        moved = true;
         cell[a] = next as u32;
         t_next[a] = if step[a] > 0 { crossing(a, cell[a] + 1) } else { crossing(a, cell[a]) };
     }
