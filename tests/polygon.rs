@@ -290,11 +290,12 @@ fn check_scene(scene: &Scene) -> Result<(), TestCaseError> {
                 // Newell's normal of the rounded vertices: moving vertex i by δᵢ
                 // changes the vector area N = ½Σ vᵢ × vᵢ₊₁ by ½Σ δᵢ × (vᵢ₊₁ − vᵢ₋₁),
                 // at most δ·P (P the perimeter), so it tilts by at most δ·P/A, with
-                // δ ≤ u·(‖T‖ + L) the vertices' rounding; twice that, plus the final
-                // normalisation. (δ/L, the bound of a round shape, failed on a
-                // skinny triangle: 4.8·10⁻⁶ against 4.4·10⁻⁶.)
+                // δ ≤ u·(‖T‖ + L) the vertices' rounding, plus the final
+                // normalisation; for a square 4δ/L, the old bound. (4δ/L, the bound
+                // of a round shape, failed on a skinny triangle: 4.8·10⁻⁶ against
+                // 4.4·10⁻⁶.)
                 let (perimeter, area) = perimeter_and_area(&pl.local);
-                let n_tol = 2.0 * U * (pl.origin.length() + pl.size) * perimeter / area + 4.0 * U;
+                let n_tol = U * (pl.origin.length() + pl.size) * perimeter / area + 4.0 * U;
                 let n_err = (h.normal.as_dvec3() - n_expected).length();
                 prop_assert!(n_err <= n_tol, "normal {} vs {n_expected}: {n_err:e} > {n_tol:e}", h.normal);
             }

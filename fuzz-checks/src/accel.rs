@@ -115,7 +115,7 @@ pub fn compare_all<P: Primitives>(prims: &P, rays: &[Ray]) {
                 // rays up to ~u·R²/L beside an edge of length L (kept: refusing
                 // them opens gaps between triangles), while the accelerators prune
                 // by boxes. A miss, or a genuine farther hit, is then the better
-                // answer.
+                // answer (and `occluded` may give either).
                 (Some(w), g) if misses_box_for_certain(&prims.prim_bounds(w.prim as usize), ray) => {
                     assert!(
                         g.is_none_or(|g| g.t >= w.t && is_hit_at(prims, ray, g)),

@@ -27,7 +27,8 @@ pub fn total_internal_reflection(cos_i: f32, n1: f32, n2: f32) -> bool {
 /// NaN or infinite result).
 ///
 /// t = η·(i + cos θ₁·n) − cos θ₂·n with η = n₁/n₂ and n facing the incident
-/// side (pbrt-v4 §9.3, its terms regrouped). The result is unit and coplanar with `incident` and `normal`.
+/// side (pbrt-v4 §9.3, its terms regrouped). The result is unit and coplanar
+/// with `incident` and `normal`.
 ///
 /// ```
 /// use lancer::{optics::refract, glam::Vec3};
