@@ -6,7 +6,8 @@
 //! point light — the same sets as `lancer gen` and `etrace gen`) and shared by all
 //! accelerators; `--rays-dir` saves them (or reuses saved ones) so that Embree's
 //! `etrace` can trace the very same files. Each cell is the best of `--repeat`
-//! single-threaded passes; shadow rays use the any-hit query. Without meshes the
+//! single-threaded passes, alternated between the structures (so the machine's
+//! drift during a run falls on all alike); shadow rays use the any-hit query. Without meshes the
 //! bench runs on procedural ones (sphere, torus knot, soup, small object in a big
 //! room), so it works on a fresh machine.
 //!
@@ -111,28 +112,12 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     for (name, mesh) in &meshes {
         bar.set_message(format!("{name}: generating rays"));
         let sets = ray_sets(name, mesh, args)?;
+        let mut engines: Vec<Contender> = Vec::new();
         for &engine in &accels {
             bar.set_message(format!("{name}: building {}", engine.name()));
-            match engine {
-                Engine::Lancer(kind) => {
-                    let accel = Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind);
-                    let stats = Accel::<TriangleMesh>::stats(accel.accel());
-                    let label = if kind == AccelKind::Auto { "auto" } else { stats.name };
-                    let built =
-                        Built { label, build_ms: stats.build_seconds * 1e3, mib: Some(stats.bytes as f64 / MIB) };
-                    measure(&accel, name, mesh, &built, &sets, args, &bar, &mut cells);
-                }
-                #[cfg(not(feature = "embree"))]
-                Engine::Embree(_) => unreachable!("parse_engine refuses embree without the feature"),
-                #[cfg(feature = "embree")]
-                Engine::Embree(mode) => {
-                    let accel = crate::embree::EmbreeMesh::build(mesh.clone(), mode)
-                        .map_err(|e| CliError::file(Path::new(name), e))?;
-                    let built = Built { label: engine.name(), build_ms: accel.build_seconds() * 1e3, mib: None };
-                    measure(&accel, name, mesh, &built, &sets, args, &bar, &mut cells);
-                }
-            }
+            engines.push(Contender::build(engine, name, mesh)?);
         }
+        measure(&engines, name, mesh, &sets, args, &bar, &mut cells);
     }
     bar.finish_and_clear();
     if args.json {
@@ -153,44 +138,105 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
 
 const MIB: f64 = 1024.0 * 1024.0;
 
-/// What every cell of one built structure shares.
-struct Built {
+/// One timed pass over a ray set (`true`: any-hit): seconds and hit count.
+type Pass = Box<dyn Fn(&[Ray], bool) -> (f64, usize)>;
+
+/// One built structure of the run, and what its cells share.
+struct Contender {
     label: &'static str,
     build_ms: f64,
+    /// Heap MiB (unknown for Embree); also whether the counters apply.
     mib: Option<f64>,
+    /// One pass over a ray set (`true`: any-hit), statically dispatched inside.
+    pass: Pass,
 }
 
-/// Traces every ray set against one built structure, one cell per set.
-#[allow(clippy::too_many_arguments)]
+impl Contender {
+    fn build(engine: Engine, name: &str, mesh: &TriangleMesh) -> Result<Contender, CliError> {
+        match engine {
+            Engine::Lancer(kind) => {
+                let accel = Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind);
+                let stats = Accel::<TriangleMesh>::stats(accel.accel());
+                Ok(Contender {
+                    label: if kind == AccelKind::Auto { "auto" } else { stats.name },
+                    build_ms: stats.build_seconds * 1e3,
+                    mib: Some(stats.bytes as f64 / MIB),
+                    pass: passes(accel),
+                })
+            }
+            #[cfg(not(feature = "embree"))]
+            Engine::Embree(_) => {
+                let _ = name;
+                unreachable!("parse_engine refuses embree without the feature")
+            }
+            #[cfg(feature = "embree")]
+            Engine::Embree(mode) => {
+                let accel = crate::embree::EmbreeMesh::build(mesh.clone(), mode)
+                    .map_err(|e| CliError::file(Path::new(name), e))?;
+                Ok(Contender {
+                    label: engine.name(),
+                    build_ms: accel.build_seconds() * 1e3,
+                    mib: None,
+                    pass: passes(accel),
+                })
+            }
+        }
+    }
+}
+
+/// The pass of a structure: the loop over rays is compiled for `S`, so that the
+/// one indirect call is per pass, not per ray.
+fn passes<S: Shape + 'static>(shape: S) -> Pass {
+    Box::new(move |rays, any_hit| trace_pass(&shape, rays, any_hit))
+}
+
+/// Traces every ray set against every built structure, one cell per pair.
+///
+/// The passes alternate between the structures (pass 1 of each, then pass 2 of
+/// each, ...) so that a drift of the machine's speed during the run (these VMs
+/// drift by 1.5x within minutes) falls on all of them alike: the ratios between
+/// structures are then those of one moment, not of two.
 fn measure(
-    shape: &impl Shape,
+    engines: &[Contender],
     name: &str,
     mesh: &TriangleMesh,
-    built: &Built,
     sets: &[(RayKind, Vec<Ray>)],
     args: &BenchArgs,
     bar: &ProgressBar,
     cells: &mut Vec<Cell>,
 ) {
+    let mut by_engine: Vec<Vec<Cell>> = engines.iter().map(|_| Vec::new()).collect();
     for (ray_kind, rays) in sets {
-        bar.set_message(format!("{name}: {} {:?}", built.label, ray_kind));
+        bar.set_message(format!("{name}: {ray_kind:?} rays"));
         let any_hit = *ray_kind == RayKind::Shadow;
-        let (best, hits) = trace(shape, rays, any_hit, args.repeat);
-        let (visits, tests) = if built.mib.is_some() { count(shape, rays, any_hit) } else { (None, None) };
-        cells.push(Cell {
-            mesh: name.to_string(),
-            triangles: mesh.triangle_count(),
-            accel: built.label,
-            kind: *ray_kind,
-            build_ms: built.build_ms,
-            mib: built.mib,
-            mrays_per_s: rays.len() as f64 / best / 1e6,
-            hits,
-            visits_per_ray: visits,
-            tests_per_ray: tests,
-        });
-        bar.inc(1);
+        let mut best = vec![f64::INFINITY; engines.len()];
+        let mut hits = vec![0; engines.len()];
+        for _ in 0..args.repeat {
+            for (i, e) in engines.iter().enumerate() {
+                let (secs, h) = (e.pass)(rays, any_hit);
+                best[i] = best[i].min(secs);
+                hits[i] = h;
+            }
+        }
+        for (i, e) in engines.iter().enumerate() {
+            let (visits, tests) = if e.mib.is_some() { count(&e.pass, rays, any_hit) } else { (None, None) };
+            by_engine[i].push(Cell {
+                mesh: name.to_string(),
+                triangles: mesh.triangle_count(),
+                accel: e.label,
+                kind: *ray_kind,
+                build_ms: e.build_ms,
+                mib: e.mib,
+                mrays_per_s: rays.len() as f64 / best[i].max(1e-9) / 1e6,
+                hits: hits[i],
+                visits_per_ray: visits,
+                tests_per_ray: tests,
+            });
+            bar.inc(1);
+        }
     }
+    // Rows as before: per structure, its ray kinds.
+    cells.extend(by_engine.into_iter().flatten());
 }
 
 fn stem(p: &Path) -> String {
@@ -233,35 +279,24 @@ fn kind_name(k: RayKind) -> &'static str {
     }
 }
 
-/// Best-of-`repeat` seconds for all rays, and the hit (or occluded) count.
-fn trace(shape: &impl Shape, rays: &[Ray], any_hit: bool, repeat: u32) -> (f64, usize) {
-    let mut best = f64::INFINITY;
-    let mut hits = 0;
-    for _ in 0..repeat {
-        let start = Instant::now();
-        hits = if any_hit {
-            rays.iter().filter(|r| shape.occluded(std::hint::black_box(r))).count()
-        } else {
-            rays.iter().filter(|r| shape.intersect(std::hint::black_box(r)).is_some()).count()
-        };
-        best = best.min(start.elapsed().as_secs_f64());
-    }
-    (best.max(1e-9), hits)
+/// Seconds of one pass over all rays, and the hit (or occluded) count.
+fn trace_pass(shape: &impl Shape, rays: &[Ray], any_hit: bool) -> (f64, usize) {
+    let start = Instant::now();
+    let hits = if any_hit {
+        rays.iter().filter(|r| shape.occluded(std::hint::black_box(r))).count()
+    } else {
+        rays.iter().filter(|r| shape.intersect(std::hint::black_box(r)).is_some()).count()
+    };
+    (start.elapsed().as_secs_f64(), hits)
 }
 
 /// Node visits and primitive tests per ray, if the counters are compiled in.
-fn count(shape: &impl Shape, rays: &[Ray], any_hit: bool) -> (Option<f64>, Option<f64>) {
+fn count(pass: &Pass, rays: &[Ray], any_hit: bool) -> (Option<f64>, Option<f64>) {
     if !counters::ENABLED || rays.is_empty() {
         return (None, None);
     }
     counters::reset();
-    for r in rays {
-        if any_hit {
-            shape.occluded(r);
-        } else {
-            shape.intersect(r);
-        }
-    }
+    pass(rays, any_hit);
     let c = counters::get();
     let n = rays.len() as f64;
     (Some(c.node_visits as f64 / n), Some(c.prim_tests as f64 / n))
