@@ -196,9 +196,9 @@ pub struct SlabRay {
     /// Safe reciprocal of the direction.
     pub inv_dir: Vec3,
     /// The axes where the direction is exactly ±0.
-    parallel: glam::BVec3,
+    pub(crate) parallel: glam::BVec3,
     /// The axes where it is non-zero but its reciprocal is clamped.
-    tiny: glam::BVec3,
+    pub(crate) tiny: glam::BVec3,
     /// Whether any axis is parallel or tiny (the per-box test then takes the
     /// slow path).
     any_parallel: bool,

@@ -30,16 +30,36 @@ use glam::DVec3;
 /// a refusal at f64 precision).
 #[inline(always)]
 pub(crate) fn clamp_t_to_box(lo: DVec3, hi: DVec3, inv_d: DVec3, t: f64) -> f64 {
-    let (mut enter, mut leave) = (f64::NEG_INFINITY, f64::INFINITY);
-    for k in 0..3 {
-        let ik = inv_d[k];
+    clamp_into(box_interval(lo, hi, inv_d), lo, hi, inv_d, t)
+}
+
+/// The slab interval `(enter, leave)` of [`clamp_t_to_box`] (empty, enter > leave,
+/// where the ray passes beside the box): a caller may read it first to refuse a
+/// hit whose t, clamped into it, must fall outside the ray's interval.
+#[inline(always)]
+pub(crate) fn box_interval(lo: DVec3, hi: DVec3, inv_d: DVec3) -> (f64, f64) {
+    // The three axes written out: a loop over k indexed the vectors by a run-time
+    // axis, a `match` per access (measured 30 instructions per triangle hit).
+    let slab = |lo: f64, hi: f64, ik: f64| {
         if ik.is_infinite() {
-            continue;
+            (f64::NEG_INFINITY, f64::INFINITY)
+        } else if ik > 0.0 {
+            (lo * ik, hi * ik)
+        } else {
+            (hi * ik, lo * ik)
         }
-        let (t0, t1) = if ik > 0.0 { (lo[k] * ik, hi[k] * ik) } else { (hi[k] * ik, lo[k] * ik) };
-        enter = enter.max(t0);
-        leave = leave.min(t1);
-    }
+    };
+    let (x0, x1) = slab(lo.x, hi.x, inv_d.x);
+    let (y0, y1) = slab(lo.y, hi.y, inv_d.y);
+    let (z0, z1) = slab(lo.z, hi.z, inv_d.z);
+    (f64::NEG_INFINITY.max(x0).max(y0).max(z0), f64::INFINITY.min(x1).min(y1).min(z1))
+}
+
+/// `t` clamped into `interval` (from [`box_interval`] of the same box and ray),
+/// or the nearest point beside the box where the interval is empty.
+#[inline(always)]
+pub(crate) fn clamp_into(interval: (f64, f64), lo: DVec3, hi: DVec3, inv_d: DVec3, t: f64) -> f64 {
+    let (enter, leave) = interval;
     if enter <= leave { t.clamp(enter, leave) } else { nearest_beside(lo, hi, inv_d) }
 }
 

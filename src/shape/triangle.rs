@@ -10,10 +10,23 @@
 //! are recomputed in f64, where the products are exact.
 
 use super::Shape;
-use super::box_clamp::clamp_t_to_box;
+use super::box_clamp::{box_interval, clamp_into};
 use crate::numeric::Real;
 use crate::{Aabb, Hit, Ray};
 use glam::{DVec3, Vec3};
+
+/// A ray's axis permutation (kx, ky, kz) in the watertight test: kz the axis of
+/// the direction's largest component, kx, ky the others in the order that keeps
+/// the winding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Axes {
+    Yzx,
+    Zyx,
+    Zxy,
+    Xzy,
+    Xyz,
+    Yxz,
+}
 
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
@@ -42,29 +55,26 @@ impl WatertightRay {
         }
         let d = ray.dir;
         let a = d.abs();
-        // kz: the dimension where the direction is largest.
-        let kz = if a.x > a.y {
-            if a.x > a.z { 0 } else { 2 }
+        // kz: the dimension where the direction is largest; kx, ky the next two
+        // cyclically, swapped to keep the winding when the ray goes towards −z.
+        // Written out per kz: indexing a Vec3 by a run-time axis is a `match`.
+        let (kx, ky, kz, dx, dy, dz) = if a.x > a.y && a.x > a.z {
+            (1, 2, 0, d.y, d.z, d.x)
         } else if a.y > a.z {
-            1
+            (2, 0, 1, d.z, d.x, d.y)
         } else {
-            2
+            (0, 1, 2, d.x, d.y, d.z)
         };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        // Swap to keep the winding when the ray goes towards −z.
-        if d[kz] < 0.0 {
-            core::mem::swap(&mut kx, &mut ky);
-        }
-        let sz = 1.0 / d[kz];
+        let (kx, dx, dy) = if dz < 0.0 { (ky, dy, dx) } else { (kx, dx, dy) };
+        let sz = 1.0 / dz;
         Some(WatertightRay {
             origin: ray.origin,
             dir: d,
             inv_dir: d.as_dvec3().recip(),
             kx,
             kz,
-            sx: d[kx] * sz,
-            sy: d[ky] * sz,
+            sx: dx * sz,
+            sy: dy * sz,
             sz,
             t_min: ray.t_min,
             t_max: ray.t_max,
@@ -79,19 +89,35 @@ impl WatertightRay {
         // `match` per access (twelve per triangle, measured 40% of the test's
         // instructions); one branch on the ray's permutation, the same every
         // triangle of the ray and so predicted, selects a copy with fixed axes.
-        match (self.kz, self.kx) {
-            (0, 1) => self.intersect_axes::<1, 2, 0>(v0, v1, v2),
-            (0, _) => self.intersect_axes::<2, 1, 0>(v0, v1, v2),
-            (1, 2) => self.intersect_axes::<2, 0, 1>(v0, v1, v2),
-            (1, _) => self.intersect_axes::<0, 2, 1>(v0, v1, v2),
-            (_, 0) => self.intersect_axes::<0, 1, 2>(v0, v1, v2),
-            _ => self.intersect_axes::<1, 0, 2>(v0, v1, v2),
+        match self.axes() {
+            Axes::Yzx => self.intersect_axes::<1, 2, 0>(v0, v1, v2),
+            Axes::Zyx => self.intersect_axes::<2, 1, 0>(v0, v1, v2),
+            Axes::Zxy => self.intersect_axes::<2, 0, 1>(v0, v1, v2),
+            Axes::Xzy => self.intersect_axes::<0, 2, 1>(v0, v1, v2),
+            Axes::Xyz => self.intersect_axes::<0, 1, 2>(v0, v1, v2),
+            Axes::Yxz => self.intersect_axes::<1, 0, 2>(v0, v1, v2),
         }
     }
 
-    /// [`WatertightRay::intersect`] with the axes `KX`, `KY`, `KZ` (those of `self`).
+    /// The ray's axis permutation (kx, ky, kz), for callers that test many
+    /// triangles with one ray and pick the copy of
+    /// [`intersect_axes`](Self::intersect_axes) once for all of them.
     #[inline(always)]
-    fn intersect_axes<const KX: usize, const KY: usize, const KZ: usize>(
+    pub(crate) fn axes(&self) -> Axes {
+        match (self.kz, self.kx) {
+            (0, 1) => Axes::Yzx,
+            (0, _) => Axes::Zyx,
+            (1, 2) => Axes::Zxy,
+            (1, _) => Axes::Xzy,
+            (_, 0) => Axes::Xyz,
+            _ => Axes::Yxz,
+        }
+    }
+
+    /// [`WatertightRay::intersect`] with the axes `KX`, `KY`, `KZ`, which must be
+    /// those of [`axes`](Self::axes).
+    #[inline(always)]
+    pub(crate) fn intersect_axes<const KX: usize, const KY: usize, const KZ: usize>(
         &self,
         v0: Vec3,
         v1: Vec3,
@@ -142,6 +168,19 @@ impl WatertightRay {
         if det == 0.0 || !det.is_finite() {
             return None;
         }
+        // The hit's t ends clamped into the ray's slab interval with the triangle's
+        // box (`hit_t`): where that interval is not empty and lies outside the
+        // ray's, so does t, and the plane t need not be formed (the triangle a
+        // bounce or shadow ray leaves from, at t ≈ 0 < t_min; one behind the
+        // closest hit so far). The same answer, earlier: rounding to f32 is
+        // monotone and t_min, t_max are f32.
+        let o = self.origin.as_dvec3();
+        let (pa, pb, pc) = (v0.as_dvec3() - o, v1.as_dvec3() - o, v2.as_dvec3() - o);
+        let corners = (pa.min(pb).min(pc), pa.max(pb).max(pc));
+        let interval = box_interval(corners.0, corners.1, self.inv_dir);
+        if interval.0 <= interval.1 && (interval.1 <= self.t_min as f64 || interval.0 >= self.t_max as f64) {
+            return None;
+        }
         let inv_det = 1.0 / det;
         let (w, u, v) = if inv_det.is_normal() {
             (e0 * inv_det, e1 * inv_det, e2 * inv_det)
@@ -153,7 +192,7 @@ impl WatertightRay {
             let det = det as f64;
             ((e0 as f64 / det) as f32, (e1 as f64 / det) as f32, (e2 as f64 / det) as f32)
         };
-        let t = self.hit_t(v0, v1, v2, || {
+        let t = self.hit_t(v0, v1, v2, (pa, pb, pc), corners, interval, || {
             // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
             // that sum underflows (tiny triangles, very long directions) even when t
             // itself is a normal float, and then rounds to a wrong t, even to 0.
@@ -180,8 +219,21 @@ impl WatertightRay {
     /// hit/miss decision stays the watertight edge test's; only t comes from here,
     /// in every accelerator alike (they all call this test), so closest-hit orders
     /// hits by this t everywhere.
+    ///
+    /// `p` are the vertices relative to the origin in f64, `corners` their box and
+    /// `interval` its [`box_interval`] with the ray.
     #[inline(always)]
-    fn hit_t(&self, v0: Vec3, v1: Vec3, v2: Vec3, watertight_t: impl FnOnce() -> f32) -> f32 {
+    #[allow(clippy::too_many_arguments)]
+    fn hit_t(
+        &self,
+        v0: Vec3,
+        v1: Vec3,
+        v2: Vec3,
+        p: (DVec3, DVec3, DVec3),
+        corners: (DVec3, DVec3),
+        interval: (f64, f64),
+        watertight_t: impl FnOnce() -> f32,
+    ) -> f32 {
         let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
         // n from the two shorter edges, at the vertex opposite the longest one
         // (the largest angle, ≥ 60°): the same exact normal from any vertex, but
@@ -212,8 +264,7 @@ impl WatertightRay {
         // roundings. Squared lengths of f32 data cannot overflow or underflow f64.
         let d = self.dir.as_dvec3();
         let den = n.dot(d);
-        let o = self.origin.as_dvec3();
-        let (pa, pb, pc) = (a - o, b - o, c - o);
+        let (pa, pb, pc) = p;
         let t = if den * den < l1l2 * d.length_squared() * (1.0 / 18_446_744_073_709_551_616.0) {
             watertight_t() as f64
         } else {
@@ -237,7 +288,7 @@ impl WatertightRay {
         // vertices' depths; a triangle seen from 10⁴ sizes away, its plane point 22
         // tolerances beside the box; a sliver of aspect 10¹², whose plane f64 does
         // not determine, its watertight t 50% off).
-        clamp_t_to_box(pa.min(pb).min(pc), pa.max(pb).max(pc), self.inv_dir, t) as f32
+        clamp_into(interval, corners.0, corners.1, self.inv_dir, t) as f32
     }
 }
 

@@ -6,6 +6,7 @@
 use super::{EMPTY, LeafTri, Node, Nodes, WideBvh};
 use crate::accel::counters;
 use crate::numeric::gamma;
+use crate::shape::Axes;
 use crate::shape::WatertightRay;
 use crate::{Ray, SlabRay};
 use glam::{Vec3, Vec4};
@@ -48,8 +49,7 @@ impl Slab4 {
         let o = s.origin;
         let i = s.inv_dir;
         let row = |axis: usize, inv: f32| 2 * axis + usize::from(inv < 0.0);
-        let parallel = [ray.dir.x == 0.0, ray.dir.y == 0.0, ray.dir.z == 0.0];
-        let tiny = [0, 1, 2].map(|k| ray.dir[k] != 0.0 && ray.dir[k].abs() < crate::aabb::MIN_DIR);
+        let (parallel, tiny) = (<[bool; 3]>::from(s.parallel), <[bool; 3]>::from(s.tiny));
         Slab4 {
             org: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
             inv: [Vec4::splat(i.x), Vec4::splat(i.y), Vec4::splat(i.z)],
@@ -57,7 +57,7 @@ impl Slab4 {
             t_min: Vec4::splat(ray.t_min),
             parallel,
             tiny,
-            special: parallel.iter().chain(&tiny).any(|&b| b),
+            special: (s.parallel | s.tiny).any(),
         }
     }
 
@@ -200,12 +200,30 @@ mod avx {
     }
 }
 
+/// The closest hit of a leaf's triangles, `w.t_max` lowered to it. The ray's
+/// axis permutation is matched once per leaf, not per triangle.
 #[inline(always)]
 fn test_leaf(tris: &[LeafTri], w: &mut WatertightRay, best: &mut Option<RawHit>) {
+    match w.axes() {
+        Axes::Yzx => test_leaf_axes::<1, 2, 0>(tris, w, best),
+        Axes::Zyx => test_leaf_axes::<2, 1, 0>(tris, w, best),
+        Axes::Zxy => test_leaf_axes::<2, 0, 1>(tris, w, best),
+        Axes::Xzy => test_leaf_axes::<0, 2, 1>(tris, w, best),
+        Axes::Xyz => test_leaf_axes::<0, 1, 2>(tris, w, best),
+        Axes::Yxz => test_leaf_axes::<1, 0, 2>(tris, w, best),
+    }
+}
+
+#[inline(always)]
+fn test_leaf_axes<const KX: usize, const KY: usize, const KZ: usize>(
+    tris: &[LeafTri],
+    w: &mut WatertightRay,
+    best: &mut Option<RawHit>,
+) {
     for tri in tris {
         counters::prim_test();
         let [a, b, c] = tri.v.map(Vec3::from_array);
-        if let Some((t, u, v)) = w.intersect(a, b, c) {
+        if let Some((t, u, v)) = w.intersect_axes::<KX, KY, KZ>(a, b, c) {
             w.t_max = t;
             *best = Some(RawHit { t, u, v, prim: tri.prim });
         }
@@ -289,6 +307,11 @@ fn any_below_avx(nodes: &[Node<8>], tris: &[LeafTri], slab: &Slab4, w: &Watertig
 }
 
 /// The closest hit below the root `nodes[0]`.
+///
+/// Children are entered nearest first, ties in lane order; a node with one child
+/// hit goes straight down, with two pushes the farther, with more pushes them
+/// all and sorts the pushed run in place (the nearest on top) — the common
+/// cases without a sort (Wald et al. 2014, Embree's BVH8 traversal).
 #[inline(always)]
 fn closest<const W: usize>(
     nodes: &[Node<W>],
@@ -299,56 +322,70 @@ fn closest<const W: usize>(
     let mut best = None;
     let mut stack = Stack::<Entry>::new();
     let mut sp = 0;
-    let mut node = 0u32;
+    // The subtree being entered: (child, count), count 0 for an inner node.
+    let (mut child, mut count) = (0u32, 0u32);
     loop {
-        counters::node_visit();
-        let n = &nodes[node as usize];
-        let (tn, mut mask) = lanes.test(n, w.t_max);
-        // Hit children sorted by entry distance (insertion sort of ≤ W); all but the
-        // nearest pushed farthest first, so they pop nearest first.
-        let mut hits: [Entry; W] = [(0, 0, 0.0); W];
-        let mut k = 0;
-        while mask != 0 {
-            let lane = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let e = (n.child[lane], n.count[lane], tn[lane]);
-            let mut i = k;
-            while i > 0 && hits[i - 1].2 > e.2 {
-                hits[i] = hits[i - 1];
-                i -= 1;
-            }
-            hits[i] = e;
-            k += 1;
-        }
-        for i in (1..k).rev() {
-            stack.set(sp, hits[i]);
-            sp += 1;
-        }
-        let next = (k > 0).then_some(hits[0]);
-        let mut go = next;
-        loop {
-            match go {
-                Some((child, 0, _)) => {
-                    node = child;
-                    break;
+        if count == 0 {
+            counters::node_visit();
+            let n = &nodes[child as usize];
+            let (tn, mut mask) = lanes.test(n, w.t_max);
+            if mask != 0 {
+                let a = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                if mask == 0 {
+                    (child, count) = (n.child[a], n.count[a]);
+                    continue;
                 }
-                Some((child, count, _)) => {
-                    debug_assert!(count != EMPTY);
-                    test_leaf(&tris[child as usize..(child + count) as usize], &mut w, &mut best);
+                let b = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let (ea, eb) = ((n.child[a], n.count[a], tn[a]), (n.child[b], n.count[b], tn[b]));
+                if mask == 0 {
+                    let (near, far) = if eb.2 < ea.2 { (eb, ea) } else { (ea, eb) };
+                    stack.set(sp, far);
+                    sp += 1;
+                    (child, count) = (near.0, near.1);
+                    continue;
                 }
-                None => {}
-            }
-            // Pop the next subtree still worth entering.
-            loop {
-                if sp == 0 {
-                    return best;
+                let base = sp;
+                stack.set(sp, ea);
+                stack.set(sp + 1, eb);
+                sp += 2;
+                while mask != 0 {
+                    let lane = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack.set(sp, (n.child[lane], n.count[lane], tn[lane]));
+                    sp += 1;
+                }
+                // Insertion sort of the run, farthest at the bottom; a later lane
+                // goes below an equally near earlier one, so that it pops after it.
+                for i in base + 1..sp {
+                    let e = stack.get(i);
+                    let mut j = i;
+                    while j > base && stack.get(j - 1).2 <= e.2 {
+                        stack.set(j, stack.get(j - 1));
+                        j -= 1;
+                    }
+                    stack.set(j, e);
                 }
                 sp -= 1;
                 let e = stack.get(sp);
-                if e.2 <= w.t_max {
-                    go = Some(e);
-                    break;
-                }
+                (child, count) = (e.0, e.1);
+                continue;
+            }
+        } else {
+            debug_assert!(count != EMPTY);
+            test_leaf(&tris[child as usize..(child + count) as usize], &mut w, &mut best);
+        }
+        // Pop the next subtree still worth entering.
+        loop {
+            if sp == 0 {
+                return best;
+            }
+            sp -= 1;
+            let e = stack.get(sp);
+            if e.2 <= w.t_max {
+                (child, count) = (e.0, e.1);
+                break;
             }
         }
     }
@@ -375,12 +412,25 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     }
 }
 
+/// Whether any of a leaf's triangles is hit (the permutation matched once).
 #[inline(always)]
 fn any_hit(tris: &[LeafTri], w: &WatertightRay) -> bool {
+    match w.axes() {
+        Axes::Yzx => any_hit_axes::<1, 2, 0>(tris, w),
+        Axes::Zyx => any_hit_axes::<2, 1, 0>(tris, w),
+        Axes::Zxy => any_hit_axes::<2, 0, 1>(tris, w),
+        Axes::Xzy => any_hit_axes::<0, 2, 1>(tris, w),
+        Axes::Xyz => any_hit_axes::<0, 1, 2>(tris, w),
+        Axes::Yxz => any_hit_axes::<1, 0, 2>(tris, w),
+    }
+}
+
+#[inline(always)]
+fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(tris: &[LeafTri], w: &WatertightRay) -> bool {
     tris.iter().any(|tri| {
         counters::prim_test();
         let [a, b, c] = tri.v.map(Vec3::from_array);
-        w.intersect(a, b, c).is_some()
+        w.intersect_axes::<KX, KY, KZ>(a, b, c).is_some()
     })
 }
 
