@@ -260,6 +260,14 @@ impl<T: Copy> Stack<T> {
 }
 
 pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
+    #[cfg(target_arch = "x86_64")]
+    if bvh.avx
+        && bvh.root_leaf.is_none()
+        && let Nodes::W8(nodes) = &bvh.nodes
+    {
+        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+        return unsafe { intersect_avx(nodes, &bvh.tris, ray) };
+    }
     let mut w = WatertightRay::new(ray)?;
     let mut best = None;
     if let Some((first, count)) = bvh.root_leaf {
@@ -274,35 +282,43 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
     match (&bvh.nodes, slab.special) {
         (Nodes::W4(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
         (Nodes::W4(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
-        #[cfg(target_arch = "x86_64")]
-        (Nodes::W8(nodes), special) if bvh.avx => {
-            // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
-            unsafe { closest_avx(nodes, tris, &slab, w, special) }
-        }
         (Nodes::W8(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
         (Nodes::W8(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
     }
 }
 
-/// [`closest`] over 8-wide nodes with the AVX box test, compiled for AVX.
+/// [`intersect`] over 8-wide nodes with the AVX box test, the per-ray setup
+/// included: compiled for AVX as a whole, it takes a third of the instructions
+/// it took in the SSE caller (measured on rays that miss at the root).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn closest_avx(nodes: &[Node<8>], tris: &[LeafTri], slab: &Slab4, w: WatertightRay, special: bool) -> Option<RawHit> {
-    if special {
-        closest(nodes, tris, &avx::Avx::<true>::new(slab), w)
+fn intersect_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> Option<RawHit> {
+    let w = WatertightRay::new(ray)?;
+    if nodes.is_empty() {
+        return None;
+    }
+    let slab = Slab4::new(ray);
+    if slab.special {
+        closest(nodes, tris, &avx::Avx::<true>::new(&slab), w)
     } else {
-        closest(nodes, tris, &avx::Avx::<false>::new(slab), w)
+        closest(nodes, tris, &avx::Avx::<false>::new(&slab), w)
     }
 }
 
-/// [`any_below`] over 8-wide nodes with the AVX box test, compiled for AVX.
+/// [`occluded`] over 8-wide nodes with the AVX box test, the per-ray setup
+/// included (see [`intersect_avx`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn any_below_avx(nodes: &[Node<8>], tris: &[LeafTri], slab: &Slab4, w: &WatertightRay, t_max: f32) -> bool {
+fn occluded_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> bool {
+    let Some(w) = WatertightRay::new(ray) else { return false };
+    if nodes.is_empty() {
+        return false;
+    }
+    let slab = Slab4::new(ray);
     if slab.special {
-        any_below(nodes, tris, &avx::Avx::<true>::new(slab), w, t_max)
+        any_below(nodes, tris, &avx::Avx::<true>::new(&slab), &w, ray.t_max)
     } else {
-        any_below(nodes, tris, &avx::Avx::<false>::new(slab), w, t_max)
+        any_below(nodes, tris, &avx::Avx::<false>::new(&slab), &w, ray.t_max)
     }
 }
 
@@ -392,6 +408,14 @@ fn closest<const W: usize>(
 }
 
 pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if bvh.avx
+        && bvh.root_leaf.is_none()
+        && let Nodes::W8(nodes) = &bvh.nodes
+    {
+        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+        return unsafe { occluded_avx(nodes, &bvh.tris, ray) };
+    }
     let Some(w) = WatertightRay::new(ray) else { return false };
     if let Some((first, count)) = bvh.root_leaf {
         return any_hit(&bvh.tris[first as usize..(first + count) as usize], &w);
@@ -404,9 +428,6 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     match (&bvh.nodes, slab.special) {
         (Nodes::W4(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
         (Nodes::W4(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
-        (Nodes::W8(nodes), _) if bvh.avx => unsafe { any_below_avx(nodes, tris, &slab, &w, t_max) },
         (Nodes::W8(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
         (Nodes::W8(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
     }
