@@ -43,21 +43,28 @@ struct Slab4 {
 const FAR_PAD: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 impl Slab4 {
+    #[inline(always)]
     fn new(ray: &Ray) -> Slab4 {
         debug_assert!((FAR_PAD - (1.0 + 2.0 * gamma(3))).abs() <= f32::EPSILON);
-        let s = SlabRay::new(ray);
-        let o = s.origin;
-        let i = s.inv_dir;
+        // `SlabRay`'s safe reciprocal and its parallel / tiny axes, formed in
+        // four lanes at once (the per-axis form was ~40 instructions of flag
+        // logic per ray, measured on rays that miss at the root).
+        let (o, d) = (ray.origin, Vec4::new(ray.dir.x, ray.dir.y, ray.dir.z, 1.0));
+        let min_dir = Vec4::splat(crate::aabb::MIN_DIR);
+        let small = d.abs().cmplt(min_dir);
+        let i = Vec4::ONE / Vec4::select(small, min_dir.copysign(d), d);
+        let (small, zero) = (small.bitmask(), d.cmpeq(Vec4::ZERO).bitmask());
+        let bits = |m: u32| [m & 1 != 0, m & 2 != 0, m & 4 != 0];
         let row = |axis: usize, inv: f32| 2 * axis + usize::from(inv < 0.0);
-        let (parallel, tiny) = (<[bool; 3]>::from(s.parallel), <[bool; 3]>::from(s.tiny));
+        debug_assert_eq!(Vec3::new(i.x, i.y, i.z), SlabRay::new(ray).inv_dir);
         Slab4 {
             org: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
             inv: [Vec4::splat(i.x), Vec4::splat(i.y), Vec4::splat(i.z)],
             near: [row(0, i.x), row(1, i.y), row(2, i.z)],
             t_min: Vec4::splat(ray.t_min),
-            parallel,
-            tiny,
-            special: (s.parallel | s.tiny).any(),
+            parallel: bits(zero),
+            tiny: bits(small & !zero),
+            special: small & 0b111 != 0,
         }
     }
 
