@@ -21,7 +21,7 @@ mod prim_info;
 mod primitives;
 mod stats;
 #[cfg(test)]
-pub(crate) mod test_rng;
+mod test_rng;
 mod wide_bvh;
 
 pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};

@@ -28,22 +28,6 @@ pub(crate) enum Axes {
     Yxz,
 }
 
-/// A triangle that passed the watertight edge test, with what its t needs.
-#[derive(Clone, Copy)]
-struct Candidate {
-    v: [Vec3; 3],
-    /// The vertices relative to the origin in f32 (the shear's input).
-    a: Vec3,
-    b: Vec3,
-    c: Vec3,
-    e: [f32; 3],
-    det: f32,
-    /// The vertices relative to the origin in f64, their box, its slab interval.
-    p: (DVec3, DVec3, DVec3),
-    corners: (DVec3, DVec3),
-    interval: (f64, f64),
-}
-
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
@@ -139,44 +123,6 @@ impl WatertightRay {
         v1: Vec3,
         v2: Vec3,
     ) -> Option<(f32, f32, f32)> {
-        let c = self.edge_test::<KX, KY, KZ>(v0, v1, v2)?;
-        self.finish::<KZ>(&c)
-    }
-
-    /// Whether [`intersect_axes`](Self::intersect_axes) gives a hit, for any-hit
-    /// queries: where the triangle's box interval lies inside the ray's interval
-    /// by at least one f32 step at each end, every t the test can return (clamped
-    /// into it) is a hit, so t itself need not be formed. The same answer as
-    /// `intersect_axes(..).is_some()`: t is never NaN for an accepted triangle
-    /// (det ≠ 0 needs three distinct vertices, so the plane's normal is not 0).
-    #[inline(always)]
-    pub(crate) fn hits_axes<const KX: usize, const KY: usize, const KZ: usize>(
-        &self,
-        v0: Vec3,
-        v1: Vec3,
-        v2: Vec3,
-    ) -> bool {
-        let Some(c) = self.edge_test::<KX, KY, KZ>(v0, v1, v2) else { return false };
-        let (enter, leave) = c.interval;
-        // next_up(t_min) and next_down(t_max): a t in [enter, leave] rounds to an
-        // f32 strictly inside (t_min, t_max).
-        let above = self.t_min.next_up() as f64;
-        let below = self.t_max.next_down() as f64;
-        if enter <= leave && enter >= above && leave <= below {
-            return true;
-        }
-        self.finish::<KZ>(&c).is_some()
-    }
-
-    /// The watertight test up to the hit's t: the edge functions' signs, det, and
-    /// the box interval's early refusal; `None` for a miss.
-    #[inline(always)]
-    fn edge_test<const KX: usize, const KY: usize, const KZ: usize>(
-        &self,
-        v0: Vec3,
-        v1: Vec3,
-        v2: Vec3,
-    ) -> Option<Candidate> {
         let (kx, ky, kz) = (KX, KY, KZ);
         let a = v0 - self.origin;
         let b = v1 - self.origin;
@@ -235,14 +181,6 @@ impl WatertightRay {
         if interval.0 <= interval.1 && (interval.1 <= self.t_min as f64 || interval.0 >= self.t_max as f64) {
             return None;
         }
-        Some(Candidate { v: [v0, v1, v2], a, b, c, e: [e0, e1, e2], det, p: (pa, pb, pc), corners, interval })
-    }
-
-    /// The hit's barycentrics and t for a triangle that passed [`edge_test`](Self::edge_test).
-    #[inline(always)]
-    fn finish<const KZ: usize>(&self, cand: &Candidate) -> Option<(f32, f32, f32)> {
-        let kz = KZ;
-        let Candidate { v: [v0, v1, v2], a, b, c, e: [e0, e1, e2], det, p: (pa, pb, pc), corners, interval } = *cand;
         let inv_det = 1.0 / det;
         let (w, u, v) = if inv_det.is_normal() {
             (e0 * inv_det, e1 * inv_det, e2 * inv_det)
@@ -426,69 +364,5 @@ impl Shape for Triangle {
         let (t, u, v) = WatertightRay::new(ray)?.intersect(a, b, c)?;
         let normal = triangle_normal(a, b, c, ray.dir);
         Some(Hit { t, prim: 0, u, v, normal })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::accel::test_rng::Rng;
-
-    /// `hits_axes` is `intersect_axes(..).is_some()`, also where the ray's interval
-    /// ends right at the hit (t_min or t_max within a few ulps of it, where the
-    /// box-interval shortcut must not decide: triangles flat in z make that
-    /// interval a single t), for tiny, huge, grazing and ordinary triangles.
-    #[test]
-    fn any_hit_answers_as_closest_hit() {
-        let mut rng = Rng(6);
-        let (mut hits, mut near_ends) = (0, 0);
-        for i in 0..300_000 {
-            let scale = [1e-6f32, 1e-2, 1.0, 1e3, 1e6][i % 5];
-            let mut v = [rng.in_cube(scale), rng.in_cube(scale), rng.in_cube(scale)];
-            if i % 4 == 0 {
-                // Flat in z: the box interval with a ray is then a single t, the
-                // hit's own, so that an interval end a few ulps from it tests the
-                // shortcut's margin.
-                v[1].z = v[0].z;
-                v[2].z = v[0].z;
-            }
-            // Aim at a point of the triangle (or just off it) from a random origin.
-            let (u, w) = (rng.f32(-0.1, 1.1), rng.f32(-0.1, 1.1));
-            let target = v[0] + (v[1] - v[0]) * u + (v[2] - v[0]) * w * (1.0 - u).max(0.0);
-            let origin = target + rng.in_cube(scale * [0.01, 1.0, 100.0][i % 3]);
-            let dir = target - origin;
-            let Some(probe) = WatertightRay::new(&Ray::new(origin, dir)).and_then(|r| r.intersect(v[0], v[1], v[2]))
-            else {
-                continue;
-            };
-            let t = probe.0;
-            // Interval ends at the hit's t, a few ulps either side, or far.
-            let step = |x: f32, k: i32| (0..k.abs()).fold(x, |x, _| if k > 0 { x.next_up() } else { x.next_down() });
-            let k = (rng.below(7) as i32) - 3;
-            let (t_min, t_max) = match rng.below(3) {
-                0 => (step(t, k), f32::INFINITY),
-                1 => (0.0, step(t, k)),
-                _ => (t * 0.5, t * 2.0),
-            };
-            if t_min >= t_max {
-                continue;
-            }
-            let ray = Ray::with_interval(origin, dir, t_min, t_max);
-            let Some(w_ray) = WatertightRay::new(&ray) else { continue };
-            let want = w_ray.intersect(v[0], v[1], v[2]).is_some();
-            let got = match w_ray.axes() {
-                Axes::Yzx => w_ray.hits_axes::<1, 2, 0>(v[0], v[1], v[2]),
-                Axes::Zyx => w_ray.hits_axes::<2, 1, 0>(v[0], v[1], v[2]),
-                Axes::Zxy => w_ray.hits_axes::<2, 0, 1>(v[0], v[1], v[2]),
-                Axes::Xzy => w_ray.hits_axes::<0, 2, 1>(v[0], v[1], v[2]),
-                Axes::Xyz => w_ray.hits_axes::<0, 1, 2>(v[0], v[1], v[2]),
-                Axes::Yxz => w_ray.hits_axes::<1, 0, 2>(v[0], v[1], v[2]),
-            };
-            assert_eq!(got, want, "{ray:?} {v:?}");
-            hits += usize::from(want);
-            near_ends += usize::from(k.abs() <= 1 && !want);
-        }
-        // Both answers must occur, also refusals at an interval end.
-        assert!(hits > 50_000 && near_ends > 5_000, "hits {hits}, refusals at an end {near_ends}");
     }
 }

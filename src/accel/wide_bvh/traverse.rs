@@ -458,7 +458,7 @@ fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(tris: &[LeafT
     tris.iter().any(|tri| {
         counters::prim_test();
         let [a, b, c] = tri.v.map(Vec3::from_array);
-        w.hits_axes::<KX, KY, KZ>(a, b, c)
+        w.intersect_axes::<KX, KY, KZ>(a, b, c).is_some()
     })
 }
 
