@@ -195,7 +195,8 @@ fn passes<S: Shape + 'static>(shape: S) -> Pass {
 /// The passes alternate between the structures (pass 1 of each, then pass 2 of
 /// each, ...) so that a drift of the machine's speed during the run (these VMs
 /// drift by 1.5x within minutes) falls on all of them alike: the ratios between
-/// structures are then those of one moment, not of two.
+/// structures are then those of one moment, not of two. All structures of a
+/// mesh are built and held at once for that (peak memory: their sum).
 fn measure(
     engines: &[Contender],
     name: &str,
@@ -211,9 +212,12 @@ fn measure(
         let any_hit = *ray_kind == RayKind::Shadow;
         let mut best = vec![f64::INFINITY; engines.len()];
         let mut hits = vec![0; engines.len()];
-        for _ in 0..args.repeat {
-            for (i, e) in engines.iter().enumerate() {
-                let (secs, h) = (e.pass)(rays, any_hit);
+        for pass in 0..args.repeat as usize {
+            // The order rotates from pass to pass, so that no structure always runs
+            // first (after another's data has left the caches) or last.
+            for k in 0..engines.len() {
+                let i = (pass + k) % engines.len();
+                let (secs, h) = (engines[i].pass)(rays, any_hit);
                 best[i] = best[i].min(secs);
                 hits[i] = h;
             }

@@ -56,7 +56,12 @@ impl Slab4 {
         let (small, zero) = (small.bitmask(), d.cmpeq(Vec4::ZERO).bitmask());
         let bits = |m: u32| [m & 1 != 0, m & 2 != 0, m & 4 != 0];
         let row = |axis: usize, inv: f32| 2 * axis + usize::from(inv < 0.0);
-        debug_assert_eq!(Vec3::new(i.x, i.y, i.z), SlabRay::new(ray).inv_dir);
+        debug_assert!({
+            let s = SlabRay::new(ray);
+            Vec3::new(i.x, i.y, i.z) == s.inv_dir
+                && bits(zero) == <[bool; 3]>::from(s.parallel)
+                && bits(small & !zero) == <[bool; 3]>::from(s.tiny)
+        });
         Slab4 {
             org: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
             inv: [Vec4::splat(i.x), Vec4::splat(i.y), Vec4::splat(i.z)],
@@ -201,7 +206,7 @@ mod avx {
         #[inline(always)]
         fn test(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
             // SAFETY: an `Avx` is made only by `new`, itself only called where AVX
-            // was detected (see `closest_avx`), so the CPU has AVX.
+            // was detected (see `intersect_avx`, `occluded_avx`), so the CPU has AVX.
             unsafe { self.test8(node, t_max) }
         }
     }
