@@ -440,3 +440,21 @@ fn tiny_needle_has_a_unit_normal() {
     let mesh = TriangleMesh::new(tri.v.to_vec(), vec![[0, 1, 2]]).unwrap();
     assert_eq!(mesh.intersect(&ray), Some(hit));
 }
+
+/// Regression (found in review, 2026-12-24): a direction of 10⁻²⁰ against a
+/// triangle whose vertices lie near z = ±10¹⁹. The watertight depths sz·(v − o)_z
+/// overflowed f32 to +∞ and −∞, their barycentric average was NaN, and the ray
+/// missed, though the same ray with a unit direction hits at t = 10¹⁸ (so here at
+/// t = 10³⁸, an f32). The depths are now averaged in f64 when the f32 sum is not
+/// finite.
+#[test]
+fn a_tiny_direction_against_far_vertices_hits_where_the_unit_one_does() {
+    let tri = Triangle::new(Vec3::new(0.0, 0.0, -1e19), Vec3::new(1.0, 0.0, 1e19), Vec3::new(0.5, 1.0, 0.0));
+    let o = Vec3::new(0.5, 0.3, -1e18);
+    let unit = tri.intersect(&Ray::new(o, Vec3::Z)).expect("the unit direction hits");
+    let tiny = tri.intersect(&Ray::new(o, Vec3::new(0.0, 0.0, 1e-20))).expect("the tiny direction hits too");
+    assert_eq!(tiny.prim, unit.prim);
+    let want = unit.t as f64 * 1e20;
+    assert!(((tiny.t as f64 - want) / want).abs() < 1e-5, "t {:e}, want {want:e}", tiny.t);
+    assert!((tiny.u - unit.u).abs() < 1e-5 && (tiny.v - unit.v).abs() < 1e-5, "{tiny:?} {unit:?}");
+}

@@ -197,7 +197,16 @@ impl WatertightRay {
             // that sum underflows (tiny triangles, very long directions) even when t
             // itself is a normal float, and then rounds to a wrong t, even to 0.
             let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
-            w * az + u * bz + v * cz
+            let t = w * az + u * bz + v * cz;
+            if t.is_finite() {
+                t as f64
+            } else {
+                // The depths overflowed f32 (a direction of 10⁻²⁰ against vertices
+                // near 10¹⁹: ∞ − ∞ gave a NaN t and a false miss of a ray whose t
+                // is 10³⁸, found in review); in f64 from the f32 inputs they cannot.
+                let depth = |p: Vec3| (p[kz] as f64 - self.origin[kz] as f64) / self.dir[kz] as f64;
+                w as f64 * depth(v0) + u as f64 * depth(v1) + v as f64 * depth(v2)
+            }
         });
         if !(t > self.t_min && t < self.t_max) {
             return None;
@@ -232,7 +241,7 @@ impl WatertightRay {
         p: (DVec3, DVec3, DVec3),
         corners: (DVec3, DVec3),
         interval: (f64, f64),
-        watertight_t: impl FnOnce() -> f32,
+        watertight_t: impl FnOnce() -> f64,
     ) -> f32 {
         let (a, b, c) = (v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3());
         // n from the two shorter edges, at the vertex opposite the longest one
@@ -266,7 +275,7 @@ impl WatertightRay {
         let den = n.dot(d);
         let (pa, pb, pc) = p;
         let t = if den * den < l1l2 * d.length_squared() * (1.0 / 18_446_744_073_709_551_616.0) {
-            watertight_t() as f64
+            watertight_t()
         } else {
             // The plane's offset from the vertex nearest the origin: n·(v − o) is the
             // same for every vertex, but its rounding grows with ‖v − o‖ (fuzzed: a
