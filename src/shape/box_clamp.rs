@@ -41,18 +41,20 @@ pub(crate) fn box_interval(lo: DVec3, hi: DVec3, inv_d: DVec3) -> (f64, f64) {
     // The three axes written out: a loop over k indexed the vectors by a run-time
     // axis, a `match` per access (measured 30 instructions per triangle hit).
     let slab = |lo: f64, hi: f64, ik: f64| {
-        if ik.is_infinite() {
-            (f64::NEG_INFINITY, f64::INFINITY)
-        } else if ik > 0.0 {
-            (lo * ik, hi * ik)
-        } else {
-            (hi * ik, lo * ik)
-        }
+        if ik.is_infinite() { (f64::NEG_INFINITY, f64::INFINITY) } else { slab_interval(lo, hi, ik) }
     };
     let (x0, x1) = slab(lo.x, hi.x, inv_d.x);
     let (y0, y1) = slab(lo.y, hi.y, inv_d.y);
     let (z0, z1) = slab(lo.z, hi.z, inv_d.z);
     (f64::NEG_INFINITY.max(x0).max(y0).max(z0), f64::INFINITY.min(x1).min(y1).min(z1))
+}
+
+/// The interval of t where the ray is in one slab `[lo, hi]` (relative to the
+/// origin) of an axis with the finite reciprocal direction `ik`: multiplying by
+/// a constant is monotone, so the sign of `ik` orders the two ends.
+#[inline(always)]
+fn slab_interval(lo: f64, hi: f64, ik: f64) -> (f64, f64) {
+    if ik > 0.0 { (lo * ik, hi * ik) } else { (hi * ik, lo * ik) }
 }
 
 /// `t` clamped into `interval` (from [`box_interval`] of the same box and ray),
@@ -81,7 +83,7 @@ fn nearest_beside(lo: DVec3, hi: DVec3, inv_d: DVec3) -> f64 {
     for k in 0..3 {
         let ik = inv_d[k];
         if !ik.is_infinite() {
-            let (t0, t1) = if ik > 0.0 { (lo[k] * ik, hi[k] * ik) } else { (hi[k] * ik, lo[k] * ik) };
+            let (t0, t1) = slab_interval(lo[k], hi[k], ik);
             slabs[n] = (t0, t1, ik.abs());
             n += 1;
         }

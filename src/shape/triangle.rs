@@ -28,6 +28,23 @@ pub(crate) enum Axes {
     Yxz,
 }
 
+/// `f::<KX, KY, KZ>(args)` with the constant axes of the permutation `axes`
+/// (an [`Axes`]): the one place that maps each permutation to its constants, for
+/// every caller that picks a fixed-axis copy of the watertight test.
+macro_rules! with_axes {
+    ($axes:expr, $($f:ident)::+ ($($arg:expr),* $(,)?)) => {
+        match $axes {
+            $crate::shape::Axes::Yzx => $($f)::+::<1, 2, 0>($($arg),*),
+            $crate::shape::Axes::Zyx => $($f)::+::<2, 1, 0>($($arg),*),
+            $crate::shape::Axes::Zxy => $($f)::+::<2, 0, 1>($($arg),*),
+            $crate::shape::Axes::Xzy => $($f)::+::<0, 2, 1>($($arg),*),
+            $crate::shape::Axes::Xyz => $($f)::+::<0, 1, 2>($($arg),*),
+            $crate::shape::Axes::Yxz => $($f)::+::<1, 0, 2>($($arg),*),
+        }
+    };
+}
+pub(crate) use with_axes;
+
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
@@ -89,14 +106,7 @@ impl WatertightRay {
         // `match` per access (twelve per triangle, measured 40% of the test's
         // instructions); one branch on the ray's permutation, the same every
         // triangle of the ray and so predicted, selects a copy with fixed axes.
-        match self.axes() {
-            Axes::Yzx => self.intersect_axes::<1, 2, 0>(v0, v1, v2),
-            Axes::Zyx => self.intersect_axes::<2, 1, 0>(v0, v1, v2),
-            Axes::Zxy => self.intersect_axes::<2, 0, 1>(v0, v1, v2),
-            Axes::Xzy => self.intersect_axes::<0, 2, 1>(v0, v1, v2),
-            Axes::Xyz => self.intersect_axes::<0, 1, 2>(v0, v1, v2),
-            Axes::Yxz => self.intersect_axes::<1, 0, 2>(v0, v1, v2),
-        }
+        with_axes!(self.axes(), WatertightRay::intersect_axes(self, v0, v1, v2))
     }
 
     /// The ray's axis permutation (kx, ky, kz), for callers that test many
@@ -198,20 +208,24 @@ impl WatertightRay {
             // itself is a normal float, and then rounds to a wrong t, even to 0.
             let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
             let t = w * az + u * bz + v * cz;
-            if t.is_finite() {
-                t as f64
-            } else {
-                // The depths overflowed f32 (a direction of 10⁻²⁰ against vertices
-                // near 10¹⁹: ∞ − ∞ gave a NaN t and a false miss of a ray whose t
-                // is 10³⁸, found in review); in f64 from the f32 inputs they cannot.
-                let depth = |p: Vec3| (p[kz] as f64 - self.origin[kz] as f64) / self.dir[kz] as f64;
-                w as f64 * depth(v0) + u as f64 * depth(v1) + v as f64 * depth(v2)
-            }
+            if t.is_finite() { t as f64 } else { self.depth_average_f64(kz, [v0, v1, v2], [w, u, v]) }
         });
         if !(t > self.t_min && t < self.t_max) {
             return None;
         }
         Some((t, u, v))
+    }
+
+    /// The watertight t, Σ baryᵢ·(vᵢ − o)_kz / d_kz, in f64: for depths that
+    /// overflowed f32 (a direction of 10⁻²⁰ against vertices near 10¹⁹: ∞ − ∞
+    /// gave a NaN t and a false miss of a ray whose t is 10³⁸, found in review);
+    /// from the f32 inputs they cannot overflow f64. Out of line: it is rare, and
+    /// inlined it cost the hot test 5% more instructions.
+    #[cold]
+    #[inline(never)]
+    fn depth_average_f64(&self, kz: usize, v: [Vec3; 3], bary: [f32; 3]) -> f64 {
+        let depth = |p: Vec3| (p[kz] as f64 - self.origin[kz] as f64) / self.dir[kz] as f64;
+        bary[0] as f64 * depth(v[0]) + bary[1] as f64 * depth(v[1]) + bary[2] as f64 * depth(v[2])
     }
 
     /// The hit's t from the triangle's plane in f64, t = n·(v − o) / n·d, or

@@ -6,8 +6,8 @@
 use super::{EMPTY, LeafTri, Node, Nodes, WideBvh};
 use crate::accel::counters;
 use crate::numeric::gamma;
-use crate::shape::Axes;
 use crate::shape::WatertightRay;
+use crate::shape::with_axes;
 use crate::{Ray, SlabRay};
 use glam::{Vec3, Vec4};
 
@@ -216,14 +216,7 @@ mod avx {
 /// axis permutation is matched once per leaf, not per triangle.
 #[inline(always)]
 fn test_leaf(tris: &[LeafTri], w: &mut WatertightRay, best: &mut Option<RawHit>) {
-    match w.axes() {
-        Axes::Yzx => test_leaf_axes::<1, 2, 0>(tris, w, best),
-        Axes::Zyx => test_leaf_axes::<2, 1, 0>(tris, w, best),
-        Axes::Zxy => test_leaf_axes::<2, 0, 1>(tris, w, best),
-        Axes::Xzy => test_leaf_axes::<0, 2, 1>(tris, w, best),
-        Axes::Xyz => test_leaf_axes::<0, 1, 2>(tris, w, best),
-        Axes::Yxz => test_leaf_axes::<1, 0, 2>(tris, w, best),
-    }
+    with_axes!(w.axes(), test_leaf_axes(tris, w, best))
 }
 
 #[inline(always)]
@@ -448,14 +441,7 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
 /// Whether any of a leaf's triangles is hit (the permutation matched once).
 #[inline(always)]
 fn any_hit(tris: &[LeafTri], w: &WatertightRay) -> bool {
-    match w.axes() {
-        Axes::Yzx => any_hit_axes::<1, 2, 0>(tris, w),
-        Axes::Zyx => any_hit_axes::<2, 1, 0>(tris, w),
-        Axes::Zxy => any_hit_axes::<2, 0, 1>(tris, w),
-        Axes::Xzy => any_hit_axes::<0, 2, 1>(tris, w),
-        Axes::Xyz => any_hit_axes::<0, 1, 2>(tris, w),
-        Axes::Yxz => any_hit_axes::<1, 0, 2>(tris, w),
-    }
+    with_axes!(w.axes(), any_hit_axes(tris, w))
 }
 
 #[inline(always)]
