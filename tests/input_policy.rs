@@ -82,16 +82,26 @@ fn non_finite_rays_miss_everywhere() {
     }
 }
 
+/// Inside the shapes' boxes, where a box test lets the rays below in (a zero
+/// direction is inside every slab that holds its origin; a NaN t_min drops out
+/// of the entry maximum): they reach the leaves, where the wide BVH forms the
+/// watertight ray only now, and must still miss there.
+const INSIDE: Vec3 = Vec3::new(0.1, 0.2, 0.3);
+
 #[test]
 fn zero_direction_misses_everywhere() {
-    misses_everywhere(&Ray::new(O, Vec3::ZERO));
-    misses_everywhere(&Ray::new(O, Vec3::new(0.0, -0.0, 0.0)));
+    for o in [O, INSIDE] {
+        misses_everywhere(&Ray::new(o, Vec3::ZERO));
+        misses_everywhere(&Ray::new(o, Vec3::new(0.0, -0.0, 0.0)));
+    }
 }
 
 #[test]
 fn empty_inverted_or_nan_intervals_miss_everywhere() {
     for (t_min, t_max) in [(1.0, 1.0), (10.0, 1.0), (f32::NAN, 10.0), (0.0, f32::NAN), (f32::INFINITY, f32::INFINITY)] {
-        misses_everywhere(&Ray::with_interval(O, -Vec3::Z, t_min, t_max));
+        for o in [O, INSIDE] {
+            misses_everywhere(&Ray::with_interval(o, -Vec3::Z, t_min, t_max));
+        }
     }
 }
 

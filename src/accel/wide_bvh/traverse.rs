@@ -144,11 +144,17 @@ mod avx {
     pub(super) struct Avx<const SPECIAL: bool> {
         org: [__m256; 3],
         inv: [__m256; 3],
+        /// Byte offsets of the near and far rows per axis in `Node::bounds`:
+        /// as row numbers they were shifted again at every node (measured).
         near: [usize; 3],
+        far: [usize; 3],
         t_min: __m256,
         parallel: [bool; 3],
         tiny: [bool; 3],
     }
+
+    /// Bytes per row of `Node::<8>::bounds`.
+    const ROW: usize = core::mem::size_of::<[f32; 8]>();
 
     impl<const SPECIAL: bool> Avx<SPECIAL> {
         #[target_feature(enable = "avx")]
@@ -157,7 +163,8 @@ mod avx {
             Avx {
                 org: s.org.map(splat),
                 inv: s.inv.map(splat),
-                near: s.near,
+                near: s.near.map(|r| r * ROW),
+                far: s.near.map(|r| (r ^ 1) * ROW),
                 t_min: splat(s.t_min),
                 parallel: s.parallel,
                 tiny: s.tiny,
@@ -169,6 +176,9 @@ mod avx {
         fn test8(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
             // SAFETY: [f32; 8] and __m256 have the same size and any bits are valid.
             let row = |r: usize| unsafe { core::mem::transmute::<[f32; 8], __m256>(node.bounds[r]) };
+            // SAFETY: `near` and `far` are offsets of whole rows (below 6·ROW) of
+            // the 32-byte aligned `bounds` (`Node` is `align(32)`, `bounds` first).
+            let at = |off: usize| unsafe { _mm256_load_ps(node.bounds.as_ptr().cast::<u8>().add(off).cast::<f32>()) };
             let mut tn = self.t_min;
             let mut tf = _mm256_set1_ps(f32::INFINITY);
             let mut inside = 0xff;
@@ -180,8 +190,8 @@ mod avx {
                     inside &= _mm256_movemask_ps(m) as u32;
                     continue;
                 }
-                let near = row(self.near[axis]);
-                let far = row(self.near[axis] ^ 1);
+                let near = at(self.near[axis]);
+                let far = at(self.far[axis]);
                 let mut a = _mm256_mul_ps(_mm256_sub_ps(near, o), self.inv[axis]);
                 let mut b = _mm256_mul_ps(_mm256_sub_ps(far, o), self.inv[axis]);
                 if SPECIAL && self.tiny[axis] {
@@ -273,9 +283,9 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
         return unsafe { intersect_avx(nodes, &bvh.tris, ray) };
     }
-    let mut w = WatertightRay::new(ray)?;
-    let mut best = None;
     if let Some((first, count)) = bvh.root_leaf {
+        let mut w = WatertightRay::new(ray)?;
+        let mut best = None;
         test_leaf(&bvh.tris[first as usize..(first + count) as usize], &mut w, &mut best);
         return best;
     }
@@ -285,10 +295,10 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
     let slab = Slab4::new(ray);
     let tris = &bvh.tris;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
-        (Nodes::W4(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
-        (Nodes::W8(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), w),
-        (Nodes::W8(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), w),
+        (Nodes::W4(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), ray),
     }
 }
 
@@ -298,15 +308,14 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn intersect_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> Option<RawHit> {
-    let w = WatertightRay::new(ray)?;
     if nodes.is_empty() {
         return None;
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        closest(nodes, tris, &avx::Avx::<true>::new(&slab), w)
+        closest(nodes, tris, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        closest(nodes, tris, &avx::Avx::<false>::new(&slab), w)
+        closest(nodes, tris, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -315,15 +324,14 @@ fn intersect_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> Option<RawHi
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn occluded_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> bool {
-    let Some(w) = WatertightRay::new(ray) else { return false };
     if nodes.is_empty() {
         return false;
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        any_below(nodes, tris, &avx::Avx::<true>::new(&slab), &w, ray.t_max)
+        any_below(nodes, tris, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        any_below(nodes, tris, &avx::Avx::<false>::new(&slab), &w, ray.t_max)
+        any_below(nodes, tris, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -333,83 +341,110 @@ fn occluded_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> bool {
 /// hit goes straight down, with two pushes the farther, with more pushes them
 /// all and sorts the pushed run in place (the nearest on top) — the common
 /// cases without a sort (Wald et al. 2014, Embree's BVH8 traversal).
+///
+/// The watertight ray is formed at the first leaf, in a second copy of the
+/// loop: a ray that reaches none (beside the mesh, or leaving it) is answered
+/// without its permutation, shear and divisions, and no `Option` is checked per
+/// leaf (that form cost 6–9% on the bunny).
 #[inline(always)]
-fn closest<const W: usize>(
-    nodes: &[Node<W>],
-    tris: &[LeafTri],
-    lanes: &impl Lanes<W>,
-    mut w: WatertightRay,
-) -> Option<RawHit> {
-    let mut best = None;
+fn closest<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl Lanes<W>, ray: &Ray) -> Option<RawHit> {
     let mut stack = Stack::<Entry>::new();
     let mut sp = 0;
     // The subtree being entered: (child, count), count 0 for an inner node.
     let (mut child, mut count) = (0u32, 0u32);
+    // Down to the first leaf without the watertight ray; t_max is the ray's.
+    while count == 0 {
+        counters::node_visit();
+        let n = &nodes[child as usize];
+        let (tn, mask) = lanes.test(n, ray.t_max);
+        (child, count) =
+            if mask != 0 { enter(n, &tn, mask, &mut stack, &mut sp) } else { pop(&stack, &mut sp, ray.t_max)? };
+    }
+    // `new` also rejects an invalid ray, which the box tests may have let in
+    // (a zero direction lies in every slab that holds its origin).
+    let mut w = WatertightRay::new(ray)?;
+    let mut best = None;
     loop {
         if count == 0 {
             counters::node_visit();
             let n = &nodes[child as usize];
-            let (tn, mut mask) = lanes.test(n, w.t_max);
+            let (tn, mask) = lanes.test(n, w.t_max);
             if mask != 0 {
-                let a = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                if mask == 0 {
-                    (child, count) = (n.child[a], n.count[a]);
-                    continue;
-                }
-                let b = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let (ea, eb) = ((n.child[a], n.count[a], tn[a]), (n.child[b], n.count[b], tn[b]));
-                if mask == 0 {
-                    let (near, far) = if eb.2 < ea.2 { (eb, ea) } else { (ea, eb) };
-                    stack.set(sp, far);
-                    sp += 1;
-                    (child, count) = (near.0, near.1);
-                    continue;
-                }
-                let base = sp;
-                stack.set(sp, ea);
-                stack.set(sp + 1, eb);
-                sp += 2;
-                while mask != 0 {
-                    let lane = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    stack.set(sp, (n.child[lane], n.count[lane], tn[lane]));
-                    sp += 1;
-                }
-                // Insertion sort of the run, farthest at the bottom; a later lane
-                // goes below an equally near earlier one, so that it pops after it.
-                for i in base + 1..sp {
-                    let e = stack.get(i);
-                    let mut j = i;
-                    while j > base && stack.get(j - 1).2 <= e.2 {
-                        stack.set(j, stack.get(j - 1));
-                        j -= 1;
-                    }
-                    stack.set(j, e);
-                }
-                sp -= 1;
-                let e = stack.get(sp);
-                (child, count) = (e.0, e.1);
+                (child, count) = enter(n, &tn, mask, &mut stack, &mut sp);
                 continue;
             }
         } else {
             debug_assert!(count != EMPTY);
             test_leaf(&tris[child as usize..(child + count) as usize], &mut w, &mut best);
         }
-        // Pop the next subtree still worth entering.
-        loop {
-            if sp == 0 {
-                return best;
-            }
-            sp -= 1;
-            let e = stack.get(sp);
-            if e.2 <= w.t_max {
-                (child, count) = (e.0, e.1);
-                break;
-            }
+        let Some(next) = pop(&stack, &mut sp, w.t_max) else { return best };
+        (child, count) = next;
+    }
+}
+
+/// The next pushed subtree whose entry distance is within `t_max`, `None` when
+/// none is left.
+#[inline(always)]
+fn pop(stack: &Stack<Entry>, sp: &mut usize, t_max: f32) -> Option<(u32, u32)> {
+    while *sp != 0 {
+        *sp -= 1;
+        let e = stack.get(*sp);
+        if e.2 <= t_max {
+            return Some((e.0, e.1));
         }
     }
+    None
+}
+
+/// The subtree to enter next among the children of `n` in `mask` (not empty),
+/// entry distances `tn`; the others pushed, the nearest on top.
+#[inline(always)]
+fn enter<const W: usize>(
+    n: &Node<W>,
+    tn: &[f32; W],
+    mut mask: u32,
+    stack: &mut Stack<Entry>,
+    sp: &mut usize,
+) -> (u32, u32) {
+    debug_assert!(mask != 0);
+    let a = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    if mask == 0 {
+        return (n.child[a], n.count[a]);
+    }
+    let b = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    let (ea, eb) = ((n.child[a], n.count[a], tn[a]), (n.child[b], n.count[b], tn[b]));
+    if mask == 0 {
+        let (near, far) = if eb.2 < ea.2 { (eb, ea) } else { (ea, eb) };
+        stack.set(*sp, far);
+        *sp += 1;
+        return (near.0, near.1);
+    }
+    let base = *sp;
+    stack.set(base, ea);
+    stack.set(base + 1, eb);
+    let mut top = base + 2;
+    while mask != 0 {
+        let lane = mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        stack.set(top, (n.child[lane], n.count[lane], tn[lane]));
+        top += 1;
+    }
+    // Insertion sort of the run, farthest at the bottom; a later lane goes below
+    // an equally near earlier one, so that it pops after it.
+    for i in base + 1..top {
+        let e = stack.get(i);
+        let mut j = i;
+        while j > base && stack.get(j - 1).2 <= e.2 {
+            stack.set(j, stack.get(j - 1));
+            j -= 1;
+        }
+        stack.set(j, e);
+    }
+    *sp = top - 1;
+    let e = stack.get(*sp);
+    (e.0, e.1)
 }
 
 pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
@@ -421,20 +456,20 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
         return unsafe { occluded_avx(nodes, &bvh.tris, ray) };
     }
-    let Some(w) = WatertightRay::new(ray) else { return false };
     if let Some((first, count)) = bvh.root_leaf {
+        let Some(w) = WatertightRay::new(ray) else { return false };
         return any_hit(&bvh.tris[first as usize..(first + count) as usize], &w);
     }
     if bvh.nodes.is_empty() {
         return false;
     }
     let slab = Slab4::new(ray);
-    let (tris, t_max) = (&bvh.tris, ray.t_max);
+    let tris = &bvh.tris;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
-        (Nodes::W4(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
-        (Nodes::W8(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), &w, t_max),
-        (Nodes::W8(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), &w, t_max),
+        (Nodes::W4(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), ray),
     }
 }
 
@@ -454,29 +489,44 @@ fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(tris: &[LeafT
 }
 
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
-/// the first hit ends the query, so ordering would cost without paying).
+/// the first hit ends the query, so ordering would cost without paying). As in
+/// [`closest`], the watertight ray is formed at the first leaf.
 #[inline(always)]
-fn any_below<const W: usize>(
-    nodes: &[Node<W>],
-    tris: &[LeafTri],
-    lanes: &impl Lanes<W>,
-    w: &WatertightRay,
-    t_max: f32,
-) -> bool {
+fn any_below<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl Lanes<W>, ray: &Ray) -> bool {
     let mut stack = Stack::<u32>::new();
     let mut sp = 0;
-    let mut node = 0u32;
-    loop {
+    counters::node_visit();
+    let mut n = &nodes[0];
+    let mut mask = lanes.test(n, ray.t_max).1;
+    // Down to the first leaf hit without the watertight ray (as in `closest`):
+    // inner children are pushed until a leaf's lane comes up, left in `mask`.
+    'descend: loop {
+        while mask != 0 {
+            let lane = mask.trailing_zeros() as usize;
+            if n.count[lane] != 0 {
+                break 'descend;
+            }
+            mask &= mask - 1;
+            stack.set(sp, n.child[lane]);
+            sp += 1;
+        }
+        if sp == 0 {
+            return false;
+        }
+        sp -= 1;
         counters::node_visit();
-        let n = &nodes[node as usize];
-        let (_, mut mask) = lanes.test(n, t_max);
+        n = &nodes[stack.get(sp) as usize];
+        mask = lanes.test(n, ray.t_max).1;
+    }
+    let Some(w) = WatertightRay::new(ray) else { return false };
+    loop {
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             if n.count[lane] == 0 {
                 stack.set(sp, n.child[lane]);
                 sp += 1;
-            } else if any_hit(&tris[n.child[lane] as usize..(n.child[lane] + n.count[lane]) as usize], w) {
+            } else if any_hit(&tris[n.child[lane] as usize..(n.child[lane] + n.count[lane]) as usize], &w) {
                 return true;
             }
         }
@@ -484,7 +534,9 @@ fn any_below<const W: usize>(
             return false;
         }
         sp -= 1;
-        node = stack.get(sp);
+        counters::node_visit();
+        n = &nodes[stack.get(sp) as usize];
+        mask = lanes.test(n, ray.t_max).1;
     }
 }
 
