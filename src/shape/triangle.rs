@@ -152,7 +152,7 @@ impl WatertightRay {
         // (fuzzed: a sliver 10⁻⁴³ high seen at a grazing angle from 2·10⁻³ beside it
         // was accepted on products of 10⁻⁴⁶ rounded to 0 or to the least subnormal).
         const TINY: f32 = 7.888_609e-31;
-        if e0.abs() < TINY || e1.abs() < TINY || e2.abs() < TINY {
+        if (e0.abs() < TINY) | (e1.abs() < TINY) | (e2.abs() < TINY) {
             // f32·f32 is exact in f64 and cannot underflow there: the sign of each
             // edge function is then exact, and a shared edge gets exactly opposite
             // values in both triangles. The signs decide here, in f64: scaled by one
@@ -169,7 +169,11 @@ impl WatertightRay {
             let scale = f0.abs().max(f1.abs()).max(f2.abs()).pow2_recip();
             (e0, e1, e2) = ((f0 * scale) as f32, (f1 * scale) as f32, (f2 * scale) as f32);
         }
-        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        // Bitwise, not short-circuit: one branch instead of up to six, whose
+        // outcomes change from triangle to triangle (mispredicted branches per
+        // bounce ray on `suzanne` 21.5 → 18.1 in callgrind's model; 3–14% more
+        // rays per second though it executes 4% more instructions).
+        if ((e0 < 0.0) | (e1 < 0.0) | (e2 < 0.0)) & ((e0 > 0.0) | (e1 > 0.0) | (e2 > 0.0)) {
             return None;
         }
         let det = e0 + e1 + e2;
