@@ -270,6 +270,30 @@ proptest! {
         }
     }
 
+    /// A positive t_min changes the answer only by the range check: the hit with
+    /// t_min = 0 at t₀ is kept, at the very same t, for any t_min below t₀, unless
+    /// the exact t (f64 reference) is itself at most t_min. Aimed at the test's
+    /// refusal of triangles whose plane lies below t_min, decided from the f32
+    /// watertight t and a bound of its rounding before the f64 t is formed: here,
+    /// k f32 steps below t₀, that estimate often falls below t_min, and a bound
+    /// too small (or none) refuses hits (it did, with the bound left out).
+    #[test]
+    fn t_min_just_below_the_hit_keeps_it(p in params(), k in 1u32..16) {
+        let case = Case::new(&p);
+        let from_zero = Ray::with_interval(case.ray.origin, case.ray.dir, 0.0, f32::INFINITY);
+        let Some(h0) = case.tri.intersect(&from_zero) else { return Ok(()) };
+        if !(h0.t.is_normal() && h0.t > 0.0) || h0.t.to_bits() <= k {
+            return Ok(());
+        }
+        let t_min = f32::from_bits(h0.t.to_bits() - k);
+        let ray = Ray::with_interval(case.ray.origin, case.ray.dir, t_min, f32::INFINITY);
+        let hit = case.tri.intersect(&ray);
+        prop_assert_eq!(hit.is_some(), case.tri.occluded(&ray));
+        if case.t > t_min as f64 * (1.0 + 1e-9) {
+            prop_assert!(hit.is_some_and(|h| h.t == h0.t), "t_min {t_min}, {k} steps below t {}: {hit:?}, {case:?}", h0.t);
+        }
+    }
+
     /// Targets exactly on an edge (one barycentric 0 in f64, then rounded): the
     /// bounds hold at the boundary, where u + v reaches 1.
     #[test]

@@ -152,6 +152,7 @@ impl WatertightRay {
         // (fuzzed: a sliver 10⁻⁴³ high seen at a grazing angle from 2·10⁻³ beside it
         // was accepted on products of 10⁻⁴⁶ rounded to 0 or to the least subnormal).
         const TINY: f32 = 7.888_609e-31;
+        let mut rescaled = false;
         if (e0.abs() < TINY) | (e1.abs() < TINY) | (e2.abs() < TINY) {
             // f32·f32 is exact in f64 and cannot underflow there: the sign of each
             // edge function is then exact, and a shared edge gets exactly opposite
@@ -168,6 +169,7 @@ impl WatertightRay {
             }
             let scale = f0.abs().max(f1.abs()).max(f2.abs()).pow2_recip();
             (e0, e1, e2) = ((f0 * scale) as f32, (f1 * scale) as f32, (f2 * scale) as f32);
+            rescaled = true;
         }
         // Bitwise, not short-circuit: one branch instead of up to six, whose
         // outcomes change from triangle to triangle (mispredicted branches per
@@ -181,6 +183,24 @@ impl WatertightRay {
         // reciprocal: a miss rather than a hit at a meaningless t.
         if det == 0.0 || !det.is_finite() {
             return None;
+        }
+        // The triangle a bounce or shadow ray leaves from (its origin on it, t ≈ 0
+        // below t_min) refused before any f64 work, where the f32 watertight t and
+        // a bound of its rounding show the exact t of the plane to be at most
+        // t_min ([`plane_t_at_most`]). The same answer as below, unless the f64 t
+        // formed there is above t_min by its own rounding: then the exact one's.
+        // Not with rescaled edge functions (their f32 bound does not apply).
+        if !rescaled && self.t_min > 0.0 {
+            let z = [self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]];
+            let ts = e0 * z[0] + e1 * z[1] + e2 * z[2];
+            let (ts, dd) = if det < 0.0 { (-ts, -det) } else { (ts, det) };
+            // The f32 estimate first: most triangles a ray crosses are beyond t_min.
+            if ts <= self.t_min * dd {
+                let sheared = [[ax, bx, cx], [ay, by, cy], z, [a[kz], b[kz], c[kz]]];
+                if plane_t_at_most(self.t_min, [e0, e1, e2], ts, dd, sheared) {
+                    return None;
+                }
+            }
         }
         // The hit's t ends clamped into the ray's slab interval with the triangle's
         // box (`hit_t`): where that interval is not empty and lies outside the
@@ -317,6 +337,39 @@ impl WatertightRay {
         // not determine, its watertight t 50% off).
         clamp_into(interval, corners.0, corners.1, self.inv_dir, t) as f32
     }
+}
+
+/// Whether the exact t where the ray meets the triangle's plane is at most
+/// `t_min` (> 0), from the f32 values of the watertight test: the edge functions
+/// `e` (of one sign, as the test accepted them), their sum `det` and the depth
+/// sum `ts` = Σ eᵢ·zᵢ, both negated where det < 0, and `v` = the sheared x, y,
+/// scaled depth z and unscaled depth (v − o)_kz of the three vertices.
+///
+/// In the sheared frame the ray is the z axis and t* = Σ e*ᵢ·z*ᵢ / Σ e*ᵢ
+/// exactly (barycentric coordinates of the origin's projection). The rounding of
+/// each f32 value, with u = 2⁻²⁴, γₙ = nu/(1 − nu) (Higham) and |sx|, |sy| ≤ 1
+/// (kz is the direction's largest axis): the translation and shear put at most
+/// δx = γ₆·(max|x| + 2·max|z_u|) on a sheared x (δy likewise), the depth scale
+/// δz = γ₄·max|z|; then δe = 2·(γ₂·X·Y + X·δy + Y·δx + δx·δy) on an edge
+/// function, 3·(γ₃·E·Z + E·δz + Z·δe + δe·δz) on ts and 3·(γ₂·E + δe) on det
+/// (X, Y, Z, E the largest magnitudes; pbrt-v4's conservative triangle t,
+/// §6.8.7, adds these terms the same way). Both bounds are doubled for the
+/// neglected second-order terms, and formed in f64, where they neither
+/// overflow nor underflow and round far below the margin. Then, where det
+/// exceeds its bound, t* ≤ (ts + δts) / (det − δdet) ≤ t_min.
+#[inline(always)]
+fn plane_t_at_most(t_min: f32, e: [f32; 3], ts: f32, det: f32, v: [[f32; 3]; 4]) -> bool {
+    let max = |w: [f32; 3]| w[0].abs().max(w[1].abs()).max(w[2].abs()) as f64;
+    let (x, y, z, zu, em) = (max(v[0]), max(v[1]), max(v[2]), max(v[3]), max(e));
+    let g = |n: i32| crate::numeric::gamma(n) as f64;
+    let dx = g(6) * (x + 2.0 * zu);
+    let dy = g(6) * (y + 2.0 * zu);
+    let de = 2.0 * (g(2) * x * y + x * dy + y * dx + dx * dy);
+    let dz = g(4) * z;
+    let dts = 6.0 * (g(3) * em * z + em * dz + z * de + de * dz);
+    let ddet = 6.0 * (g(2) * em + de);
+    let det = det as f64;
+    det > ddet && ts as f64 + dts <= t_min as f64 * (det - ddet) * (1.0 - 1e-12)
 }
 
 /// The unit normal (v1−v0)×(v2−v0), computed again in f64 when the f32 cross product
