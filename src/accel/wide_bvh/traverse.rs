@@ -56,12 +56,15 @@ impl Slab4 {
         let (small, zero) = (small.bitmask(), d.cmpeq(Vec4::ZERO).bitmask());
         let bits = |m: u32| [m & 1 != 0, m & 2 != 0, m & 4 != 0];
         let row = |axis: usize, inv: f32| 2 * axis + usize::from(inv < 0.0);
-        debug_assert!({
-            let s = SlabRay::new(ray);
-            Vec3::new(i.x, i.y, i.z) == s.inv_dir
-                && bits(zero) == <[bool; 3]>::from(s.parallel)
-                && bits(small & !zero) == <[bool; 3]>::from(s.tiny)
-        });
+        // (Invalid rays reach here too, refused at the first leaf: NaN ≠ NaN.)
+        debug_assert!(
+            !ray.is_valid() || {
+                let s = SlabRay::new(ray);
+                Vec3::new(i.x, i.y, i.z) == s.inv_dir
+                    && bits(zero) == <[bool; 3]>::from(s.parallel)
+                    && bits(small & !zero) == <[bool; 3]>::from(s.tiny)
+            }
+        );
         Slab4 {
             org: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
             inv: [Vec4::splat(i.x), Vec4::splat(i.y), Vec4::splat(i.z)],
