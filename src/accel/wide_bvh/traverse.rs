@@ -419,7 +419,10 @@ fn enter<const W: usize>(
     mask &= mask - 1;
     let (ea, eb) = ((n.child[a], n.count[a], tn[a]), (n.child[b], n.count[b], tn[b]));
     if mask == 0 {
-        let (near, far) = if eb.2 < ea.2 { (eb, ea) } else { (ea, eb) };
+        // Indexed, not branched on (the order is a coin toss per node).
+        let pair = [ea, eb];
+        let swap = usize::from(eb.2 < ea.2);
+        let (near, far) = (pair[swap], pair[swap ^ 1]);
         stack.set(*sp, far);
         *sp += 1;
         return (near.0, near.1);
