@@ -166,6 +166,13 @@ prop_compose! {
     }
 }
 
+prop_compose! {
+    /// [`params`] over sizes 10⁻¹⁴..10¹² and direction lengths 10⁻²⁰..10²⁵.
+    fn wide_params()(p in params(), l_exp in -14.0f64..12.0, lambda_exp in -20.0f64..25.0) -> Params {
+        Params { l_exp, lambda_exp, ..p }
+    }
+}
+
 /// SplitMix64, for the measurement loop.
 struct Rng(u64);
 
@@ -242,6 +249,44 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// [`t_min_just_below_the_hit_keeps_it`]'s check for one case and step count.
+fn t_min_below_keeps(case: &Case, k: u32) -> Result<(), TestCaseError> {
+    let from_zero = Ray::with_interval(case.ray.origin, case.ray.dir, 0.0, f32::INFINITY);
+    let Some(h0) = case.tri.intersect(&from_zero) else { return Ok(()) };
+    if !(h0.t.is_normal() && h0.t > 0.0) || h0.t.to_bits() <= k {
+        return Ok(());
+    }
+    let t_min = f32::from_bits(h0.t.to_bits() - k);
+    let ray = Ray::with_interval(case.ray.origin, case.ray.dir, t_min, f32::INFINITY);
+    let hit = case.tri.intersect(&ray);
+    prop_assert_eq!(hit.is_some(), case.tri.occluded(&ray));
+    if case.t > t_min as f64 * (1.0 + 1e-9) {
+        prop_assert!(hit.is_some_and(|h| h.t == h0.t), "t_min {t_min}, {k} steps below t {}: {hit:?}, {case:?}", h0.t);
+    }
+    Ok(())
+}
+
+/// The review's cases for the early refusal below t_min (each failed on 929c91b):
+/// products eᵢ·zᵢ that underflow to 0, and a depth sum that overflows to −∞.
+#[test]
+fn the_refusal_below_t_min_survives_underflow_and_overflow() {
+    let hit = |v: [[f32; 3]; 3], dir: [f32; 3], t_min: f32| {
+        let tri = Triangle::new(v[0].into(), v[1].into(), v[2].into());
+        tri.intersect(&Ray::with_interval(Vec3::ZERO, dir.into(), t_min, f32::INFINITY)).map(|h| h.t)
+    };
+    for (z, dir, t_min) in [(1e-14, [0.0, 0.0, 1e6], 1e-21), (1e-22, [0.0, 0.0, 1.0], 1e-23)] {
+        let v = [[-1e-14, -1e-14, z], [1e-14, -1e-14, z], [0.0, 1e-14, z]];
+        let t0 = hit(v, dir, 0.0).expect("hit from t_min = 0");
+        assert!(t0 > t_min, "t {t0} vs t_min {t_min}");
+        assert_eq!(hit(v, dir, t_min), Some(t0), "z = {z}");
+    }
+    let s = 3.162_277_6e12;
+    let v = [[-s, -s, 1.8e13], [0.0, s, -1.75e13], [s, -s, 1.8e13]];
+    let t0 = hit(v, [0.0, 0.0, 1.0], 0.0).expect("hit from t_min = 0");
+    assert!((t0 / 2.5e11 - 1.0).abs() < 1e-5, "t {t0}");
+    assert_eq!(hit(v, [0.0, 0.0, 1.0], 1.0), Some(t0));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(20_000))]
 
@@ -279,19 +324,15 @@ proptest! {
     /// too small (or none) refuses hits (it did, with the bound left out).
     #[test]
     fn t_min_just_below_the_hit_keeps_it(p in params(), k in 1u32..16) {
-        let case = Case::new(&p);
-        let from_zero = Ray::with_interval(case.ray.origin, case.ray.dir, 0.0, f32::INFINITY);
-        let Some(h0) = case.tri.intersect(&from_zero) else { return Ok(()) };
-        if !(h0.t.is_normal() && h0.t > 0.0) || h0.t.to_bits() <= k {
-            return Ok(());
-        }
-        let t_min = f32::from_bits(h0.t.to_bits() - k);
-        let ray = Ray::with_interval(case.ray.origin, case.ray.dir, t_min, f32::INFINITY);
-        let hit = case.tri.intersect(&ray);
-        prop_assert_eq!(hit.is_some(), case.tri.occluded(&ray));
-        if case.t > t_min as f64 * (1.0 + 1e-9) {
-            prop_assert!(hit.is_some_and(|h| h.t == h0.t), "t_min {t_min}, {k} steps below t {}: {hit:?}, {case:?}", h0.t);
-        }
+        t_min_below_keeps(&Case::new(&p), k)?;
+    }
+
+    /// The same over sizes 10⁻¹⁴..10¹² and direction lengths 10⁻²⁰..10²⁵, where
+    /// products underflow and overflow f32 (the first bound took both at face
+    /// value: found in review, failing at once with these ranges).
+    #[test]
+    fn t_min_just_below_the_hit_keeps_it_at_extreme_scales(p in wide_params(), k in 1u32..16) {
+        t_min_below_keeps(&Case::new(&p), k)?;
     }
 
     /// Targets exactly on an edge (one barycentric 0 in f64, then rounded): the

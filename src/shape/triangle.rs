@@ -189,13 +189,15 @@ impl WatertightRay {
         // a bound of its rounding show the exact t of the plane to be at most
         // t_min ([`plane_t_at_most`]). The same answer as below, unless the f64 t
         // formed there is above t_min by its own rounding: then the exact one's.
-        // Not with rescaled edge functions (their f32 bound does not apply).
-        if !rescaled && self.t_min > 0.0 {
+        // Not with rescaled edge functions (their f32 bound does not apply), nor
+        // with a subnormal 1/d_kz (its rounding is not relative), nor where the
+        // depth sum overflowed (found in review: −∞ for a true sum 2·10¹¹ > 0).
+        if !rescaled && self.t_min > 0.0 && self.sz.is_normal() {
             let z = [self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]];
             let ts = e0 * z[0] + e1 * z[1] + e2 * z[2];
             let (ts, dd) = if det < 0.0 { (-ts, -det) } else { (ts, det) };
             // The f32 estimate first: most triangles a ray crosses are beyond t_min.
-            if ts <= self.t_min * dd {
+            if ts <= self.t_min * dd && ts.is_finite() {
                 let sheared = [[ax, bx, cx], [ay, by, cy], z, [a[kz], b[kz], c[kz]]];
                 if plane_t_at_most(self.t_min, [e0, e1, e2], ts, dd, sheared) {
                     return None;
@@ -353,20 +355,28 @@ impl WatertightRay {
 /// δz = γ₄·max|z|; then δe = 2·(γ₂·X·Y + X·δy + Y·δx + δx·δy) on an edge
 /// function, 3·(γ₃·E·Z + E·δz + Z·δe + δe·δz) on ts and 3·(γ₂·E + δe) on det
 /// (X, Y, Z, E the largest magnitudes; pbrt-v4's conservative triangle t,
-/// §6.8.7, adds these terms the same way). Both bounds are doubled for the
+/// §6.8.7, adds these terms the same way). A product that underflows is off
+/// by up to 2⁻¹⁵⁰ absolute, not relative: that is added where a product
+/// enters (the shear's, the depth scale's, the edge functions' and the depth
+/// sum's; f32 sums that underflow are exact). Found in review: a triangle
+/// 10⁻¹⁴ wide seen along a direction of length 10⁶ had every eᵢ·zᵢ round to 0
+/// and was refused at t_min = 10⁻²¹ below its t = 10⁻²⁰. The caller excludes a
+/// non-finite ts and a subnormal 1/d_kz. Both bounds are doubled for the
 /// neglected second-order terms, and formed in f64, where they neither
 /// overflow nor underflow and round far below the margin. Then, where det
 /// exceeds its bound, t* ≤ (ts + δts) / (det − δdet) ≤ t_min.
 #[inline(always)]
 fn plane_t_at_most(t_min: f32, e: [f32; 3], ts: f32, det: f32, v: [[f32; 3]; 4]) -> bool {
+    /// Half the least f32 subnormal: the absolute error of an underflowed product.
+    const UNDER: f64 = 7.006_492_321_624_085e-46;
     let max = |w: [f32; 3]| w[0].abs().max(w[1].abs()).max(w[2].abs()) as f64;
     let (x, y, z, zu, em) = (max(v[0]), max(v[1]), max(v[2]), max(v[3]), max(e));
     let g = |n: i32| crate::numeric::gamma(n) as f64;
-    let dx = g(6) * (x + 2.0 * zu);
-    let dy = g(6) * (y + 2.0 * zu);
-    let de = 2.0 * (g(2) * x * y + x * dy + y * dx + dx * dy);
-    let dz = g(4) * z;
-    let dts = 6.0 * (g(3) * em * z + em * dz + z * de + de * dz);
+    let dx = g(6) * (x + 2.0 * zu) + UNDER;
+    let dy = g(6) * (y + 2.0 * zu) + UNDER;
+    let de = 2.0 * (g(2) * x * y + x * dy + y * dx + dx * dy + UNDER);
+    let dz = g(4) * z + UNDER;
+    let dts = 6.0 * (g(3) * em * z + em * dz + z * de + de * dz + UNDER);
     let ddet = 6.0 * (g(2) * em + de);
     let det = det as f64;
     det > ddet && ts as f64 + dts <= t_min as f64 * (det - ddet) * (1.0 - 1e-12)
