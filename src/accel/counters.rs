@@ -42,6 +42,18 @@ pub fn prim_test() {
     });
 }
 
+/// Counts `n` primitive tests (a SIMD block's triangles).
+#[inline(always)]
+pub fn prim_tests(n: u32) {
+    let _ = n;
+    #[cfg(feature = "counters")]
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        v.prim_tests += u64::from(n);
+        c.set(v)
+    });
+}
+
 /// This thread's counts (zero without the feature).
 pub fn get() -> Counts {
     #[cfg(feature = "counters")]

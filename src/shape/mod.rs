@@ -23,6 +23,7 @@ mod quadric;
 mod sphere;
 mod torus;
 mod triangle;
+mod triangle4;
 
 pub use cone::Cone;
 pub use convex_polygon::{ConvexPolygon, PolygonError};
@@ -40,6 +41,7 @@ pub use sphere::Sphere;
 pub use torus::{QuarticSolver, Torus, TorusQuartic};
 pub(crate) use triangle::{Axes, with_axes};
 pub use triangle::{Triangle, WatertightRay};
+pub(crate) use triangle4::Coords4;
 
 pub(crate) mod planar;
 

@@ -45,17 +45,24 @@ macro_rules! with_axes {
 }
 pub(crate) use with_axes;
 
+/// 2⁻¹⁰⁰: below it a product may have underflowed f32 (it then carries up to
+/// 2⁻¹⁵⁰ absolute, any relative error), so an edge function's sign says nothing
+/// and is formed again in f64 (fuzzed: a sliver 10⁻⁴³ high seen at a grazing
+/// angle from 2·10⁻³ beside it was accepted on products of 10⁻⁴⁶ rounded to 0
+/// or to the least subnormal).
+const TINY: f32 = 7.888_609e-31;
+
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
-    origin: Vec3,
+    pub(super) origin: Vec3,
     dir: Vec3,
     /// 1/dir in f64, for the clamp of t to the triangle's box.
     inv_dir: DVec3,
     kx: usize,
     kz: usize,
-    sx: f32,
-    sy: f32,
+    pub(super) sx: f32,
+    pub(super) sy: f32,
     sz: f32,
     /// Interval of the original ray.
     pub t_min: f32,
@@ -144,14 +151,28 @@ impl WatertightRay {
         let cx = c[kx] - self.sx * c[kz];
         let cy = c[ky] - self.sy * c[kz];
 
-        let mut e0 = cx * by - cy * bx; // opposite v0
-        let mut e1 = ax * cy - ay * cx; // opposite v1
-        let mut e2 = bx * ay - by * ax; // opposite v2
-        // 2⁻¹⁰⁰: below it a product may have underflowed f32 (it then carries up to
-        // 2⁻¹⁵⁰ absolute, any relative error), so an edge function's sign says nothing
-        // (fuzzed: a sliver 10⁻⁴³ high seen at a grazing angle from 2·10⁻³ beside it
-        // was accepted on products of 10⁻⁴⁶ rounded to 0 or to the least subnormal).
-        const TINY: f32 = 7.888_609e-31;
+        let e0 = cx * by - cy * bx; // opposite v0
+        let e1 = ax * cy - ay * cx; // opposite v1
+        let e2 = bx * ay - by * ax; // opposite v2
+        self.decide_axes::<KZ>([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
+    }
+
+    /// The rest of [`WatertightRay::intersect_axes`] from its f32 values: the
+    /// vertices `v`, their depths (vᵢ − o)_kz, the sheared (x, y) of each and
+    /// the edge functions `e` opposite each. Shared with the four-lane test
+    /// ([`super::triangle4`]), which forms these values lane by lane the same way.
+    #[inline(always)]
+    pub(crate) fn decide_axes<const KZ: usize>(
+        &self,
+        v: [Vec3; 3],
+        depth: [f32; 3],
+        sheared: [f32; 6],
+        e: [f32; 3],
+    ) -> Option<(f32, f32, f32)> {
+        let kz = KZ;
+        let [v0, v1, v2] = v;
+        let [ax, ay, bx, by, cx, cy] = sheared;
+        let [mut e0, mut e1, mut e2] = e;
         let mut rescaled = false;
         if (e0.abs() < TINY) | (e1.abs() < TINY) | (e2.abs() < TINY) {
             // f32·f32 is exact in f64 and cannot underflow there: the sign of each
@@ -193,12 +214,12 @@ impl WatertightRay {
         // with a subnormal 1/d_kz (its rounding is not relative), nor where the
         // depth sum overflowed (found in review: −∞ for a true sum 2·10¹¹ > 0).
         if !rescaled && self.t_min > 0.0 && self.sz.is_normal() {
-            let z = [self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]];
+            let z = depth.map(|d| self.sz * d);
             let ts = e0 * z[0] + e1 * z[1] + e2 * z[2];
             let (ts, dd) = if det < 0.0 { (-ts, -det) } else { (ts, det) };
             // The f32 estimate first: most triangles a ray crosses are beyond t_min.
             if ts <= self.t_min * dd && ts.is_finite() {
-                let sheared = [[ax, bx, cx], [ay, by, cy], z, [a[kz], b[kz], c[kz]]];
+                let sheared = [[ax, bx, cx], [ay, by, cy], z, depth];
                 if plane_t_at_most(self.t_min, [e0, e1, e2], ts, dd, sheared) {
                     return None;
                 }
@@ -232,7 +253,7 @@ impl WatertightRay {
             // t as the barycentric average of the vertices' depths, not Σ eᵢ·zᵢ / det:
             // that sum underflows (tiny triangles, very long directions) even when t
             // itself is a normal float, and then rounds to a wrong t, even to 0.
-            let (az, bz, cz) = (self.sz * a[kz], self.sz * b[kz], self.sz * c[kz]);
+            let [az, bz, cz] = depth.map(|d| self.sz * d);
             let t = w * az + u * bz + v * cz;
             if t.is_finite() { t as f64 } else { self.depth_average_f64(kz, [v0, v1, v2], [w, u, v]) }
         });

@@ -3,7 +3,7 @@
 //! likely to enter) until it has four or eight (the greedy collapse of Wald et al.
 //! 2008, "Getting Rid of Packets").
 
-use super::{EMPTY, LeafTri, Node, Nodes, WideBvh};
+use super::{EMPTY, Node, Nodes, Tri4, WideBvh};
 use crate::accel::AccelStats;
 use crate::accel::bvh::Node as BinaryNode;
 use crate::{Aabb, TriangleMesh};
@@ -11,16 +11,9 @@ use alloc::vec::Vec;
 
 /// The wide tree of `width` 8 (or 4 for any other value) over the binary tree.
 pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32], width: usize) -> WideBvh {
-    let tris: Vec<LeafTri> = order
-        .iter()
-        .map(|&p| {
-            let [a, b, c] = mesh.triangle(p as usize);
-            LeafTri { v: [a.to_array(), b.to_array(), c.to_array()], prim: p }
-        })
-        .collect();
     let mut out = WideBvh {
         nodes: Nodes::W4(Vec::new()),
-        tris,
+        blocks: Vec::with_capacity(order.len() / 2 + 1),
         root_leaf: None,
         avx: width == 8 && super::has_avx(),
         stats: AccelStats::default(),
@@ -30,34 +23,46 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
     if binary.is_empty() {
         // nothing to hit
     } else if binary[0].count > 0 {
-        out.root_leaf = Some((binary[0].offset, binary[0].count));
+        out.root_leaf = Some((0, binary[0].count));
+        Tri4::push_leaf(&mut out.blocks, mesh, &order[binary[0].offset as usize..][..binary[0].count as usize]);
         stats.leaves = 1;
         stats.max_leaf = binary[0].count as usize;
     } else if width == 8 {
-        out.nodes = Nodes::W8(Collapser::<8>::run(binary, &mut stats));
+        out.nodes = Nodes::W8(Collapser::<8>::run(mesh, binary, order, &mut out.blocks, &mut stats));
     } else {
-        out.nodes = Nodes::W4(Collapser::<4>::run(binary, &mut stats));
+        out.nodes = Nodes::W4(Collapser::<4>::run(mesh, binary, order, &mut out.blocks, &mut stats));
     }
     let (count, bytes) = match &out.nodes {
         Nodes::W4(n) => (n.len(), n.capacity() * core::mem::size_of::<Node<4>>()),
         Nodes::W8(n) => (n.len(), n.capacity() * core::mem::size_of::<Node<8>>()),
     };
     stats.nodes = count + stats.leaves;
-    stats.bytes = bytes + out.tris.capacity() * core::mem::size_of::<LeafTri>();
+    out.blocks.shrink_to_fit();
+    stats.bytes = bytes + out.blocks.capacity() * core::mem::size_of::<Tri4>();
     out.stats = stats;
     out
 }
 
 struct Collapser<'a, const W: usize> {
+    mesh: &'a TriangleMesh,
     binary: &'a [BinaryNode],
+    order: &'a [u32],
     nodes: Vec<Node<W>>,
+    blocks: &'a mut Vec<Tri4>,
     stats: &'a mut AccelStats,
 }
 
 impl<const W: usize> Collapser<'_, W> {
     /// The wide nodes of a binary tree whose root is an inner node.
-    fn run(binary: &[BinaryNode], stats: &mut AccelStats) -> Vec<Node<W>> {
-        let mut c = Collapser::<W> { binary, nodes: Vec::with_capacity(2 * binary.len() / W + 1), stats };
+    fn run(
+        mesh: &TriangleMesh,
+        binary: &[BinaryNode],
+        order: &[u32],
+        blocks: &mut Vec<Tri4>,
+        stats: &mut AccelStats,
+    ) -> Vec<Node<W>> {
+        let nodes = Vec::with_capacity(2 * binary.len() / W + 1);
+        let mut c = Collapser::<W> { mesh, binary, order, nodes, blocks, stats };
         c.node(0, 0);
         c.nodes
     }
@@ -94,7 +99,10 @@ impl<const W: usize> Collapser<'_, W> {
                         self.stats.leaves += 1;
                         self.stats.depth = self.stats.depth.max(depth + 1);
                         self.stats.max_leaf = self.stats.max_leaf.max(kn.count as usize);
-                        (kn.aabb(), kn.offset, kn.count)
+                        let first = self.blocks.len() as u32;
+                        let prims = &self.order[kn.offset as usize..][..kn.count as usize];
+                        Tri4::push_leaf(self.blocks, self.mesh, prims);
+                        (kn.aabb(), first, kn.count)
                     } else {
                         (kn.aabb(), self.node(k, depth + 1), 0)
                     }

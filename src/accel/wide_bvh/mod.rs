@@ -18,7 +18,8 @@ use super::bvh::{BvhConfig, build_binary_refs};
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};
-use crate::{Hit, Ray};
+use crate::shape::Coords4;
+use crate::{Hit, Ray, TriangleMesh};
 use alloc::vec::Vec;
 
 /// A node: the boxes of `W` (4 or 8) children as lanes, and where each child is.
@@ -54,20 +55,41 @@ impl Nodes {
 /// `count` of an unused child slot.
 pub(crate) const EMPTY: u32 = u32::MAX;
 
-/// A triangle as a leaf stores it: its vertices and its number in the mesh.
+/// Four triangles of a leaf as it stores them, by coordinate for the four-lane
+/// watertight test ([`Coords4`]), with their numbers in the mesh. A leaf of
+/// `count` triangles is `count.div_ceil(4)` blocks from its `child`; the lanes
+/// past `count` in its last are zero and never tested.
 #[derive(Clone, Copy, Debug)]
-#[repr(C)]
-pub(crate) struct LeafTri {
-    pub v: [[f32; 3]; 3],
-    pub prim: u32,
+#[repr(C, align(16))]
+pub(crate) struct Tri4 {
+    pub v: Coords4,
+    pub prim: [u32; 4],
+}
+
+impl Tri4 {
+    /// The blocks of the triangles `prims` of `mesh`, in order.
+    fn push_leaf(blocks: &mut Vec<Tri4>, mesh: &TriangleMesh, prims: &[u32]) {
+        for chunk in prims.chunks(4) {
+            let mut block = Tri4 { v: [[[0.0; 4]; 3]; 3], prim: [0; 4] };
+            for (lane, &p) in chunk.iter().enumerate() {
+                for (j, vertex) in mesh.triangle(p as usize).iter().enumerate() {
+                    for k in 0..3 {
+                        block.v[j][k][lane] = vertex[k];
+                    }
+                }
+                block.prim[lane] = p;
+            }
+            blocks.push(block);
+        }
+    }
 }
 
 /// The wide BVH over a triangle mesh.
 #[derive(Clone, Debug)]
 pub struct WideBvh {
     pub(crate) nodes: Nodes,
-    pub(crate) tris: Vec<LeafTri>,
-    /// The root when the tree is a single leaf (`nodes` empty): (first, count).
+    pub(crate) blocks: Vec<Tri4>,
+    /// The root when the tree is a single leaf (`nodes` empty): (first block, count).
     pub(crate) root_leaf: Option<(u32, u32)>,
     /// Whether the 8-wide box test may use AVX ([`has_avx`], checked at build).
     pub(crate) avx: bool,
@@ -102,7 +124,7 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
             }
             None => WideBvh {
                 nodes: Nodes::W4(Vec::new()),
-                tris: Vec::new(),
+                blocks: Vec::new(),
                 root_leaf: None,
                 avx: false,
                 stats: AccelStats::default(),

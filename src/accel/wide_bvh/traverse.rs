@@ -3,7 +3,7 @@
 //! entered nearest first, the others pushed with their entry distance so that a
 //! pop beyond the best hit is skipped without touching the node again.
 
-use super::{EMPTY, LeafTri, Node, Nodes, WideBvh};
+use super::{EMPTY, Node, Nodes, Tri4, WideBvh};
 use crate::accel::counters;
 use crate::numeric::gamma;
 use crate::shape::WatertightRay;
@@ -225,25 +225,48 @@ mod avx {
     }
 }
 
-/// The closest hit of a leaf's triangles, `w.t_max` lowered to it. The ray's
-/// axis permutation is matched once per leaf, not per triangle.
+/// The blocks of the leaf of `count` triangles from block `first`.
 #[inline(always)]
-fn test_leaf(tris: &[LeafTri], w: &mut WatertightRay, best: &mut Option<RawHit>) {
-    with_axes!(w.axes(), test_leaf_axes(tris, w, best))
+fn leaf_blocks(blocks: &[Tri4], first: u32, count: u32) -> &[Tri4] {
+    &blocks[first as usize..(first + count.div_ceil(4)) as usize]
+}
+
+/// The lanes of a leaf's block that hold triangles, `left` (≥ 1) of the leaf's
+/// triangles being in this block and those after it.
+#[inline(always)]
+fn live_lanes(left: u32) -> u32 {
+    0b1111 >> (4 - left.min(4))
+}
+
+/// The closest hit of a leaf's triangles, `w.t_max` lowered to it, four at a
+/// time: the lanes the four-lane edge test keeps are decided in lane order, as
+/// the scalar test would one by one. The ray's axis permutation is matched once
+/// per leaf, not per triangle.
+#[inline(always)]
+fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
+    with_axes!(w.axes(), test_leaf_axes(leaf_blocks(blocks, first, count), count, w, best))
 }
 
 #[inline(always)]
 fn test_leaf_axes<const KX: usize, const KY: usize, const KZ: usize>(
-    tris: &[LeafTri],
+    blocks: &[Tri4],
+    mut left: u32,
     w: &mut WatertightRay,
     best: &mut Option<RawHit>,
 ) {
-    for tri in tris {
-        counters::prim_test();
-        let [a, b, c] = tri.v.map(Vec3::from_array);
-        if let Some((t, u, v)) = w.intersect_axes::<KX, KY, KZ>(a, b, c) {
-            w.t_max = t;
-            *best = Some(RawHit { t, u, v, prim: tri.prim });
+    for block in blocks {
+        let live = live_lanes(left);
+        left = left.saturating_sub(4);
+        counters::prim_tests(live.count_ones());
+        let (mask, edges) = w.edges4_axes::<KX, KY, KZ>(&block.v);
+        let mut mask = mask & live;
+        while mask != 0 {
+            let lane = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            if let Some((t, u, v)) = w.decide_lane_axes::<KZ>(&block.v, &edges, lane) {
+                w.t_max = t;
+                *best = Some(RawHit { t, u, v, prim: block.prim[lane] });
+            }
         }
     }
 }
@@ -284,24 +307,24 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
         && let Nodes::W8(nodes) = &bvh.nodes
     {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
-        return unsafe { intersect_avx(nodes, &bvh.tris, ray) };
+        return unsafe { intersect_avx(nodes, &bvh.blocks, ray) };
     }
     if let Some((first, count)) = bvh.root_leaf {
         let mut w = WatertightRay::new(ray)?;
         let mut best = None;
-        test_leaf(&bvh.tris[first as usize..(first + count) as usize], &mut w, &mut best);
+        test_leaf(&bvh.blocks, first, count, &mut w, &mut best);
         return best;
     }
     if bvh.nodes.is_empty() {
         return None;
     }
     let slab = Slab4::new(ray);
-    let tris = &bvh.tris;
+    let blocks = &bvh.blocks;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), ray),
-        (Nodes::W4(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), ray),
-        (Nodes::W8(nodes), false) => closest(nodes, tris, &Sse::<false>(&slab), ray),
-        (Nodes::W8(nodes), true) => closest(nodes, tris, &Sse::<true>(&slab), ray),
+        (Nodes::W4(nodes), false) => closest(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => closest(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => closest(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => closest(nodes, blocks, &Sse::<true>(&slab), ray),
     }
 }
 
@@ -310,15 +333,15 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
 /// it took in the SSE caller (measured on rays that miss at the root).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn intersect_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> Option<RawHit> {
+fn intersect_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> Option<RawHit> {
     if nodes.is_empty() {
         return None;
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        closest(nodes, tris, &avx::Avx::<true>::new(&slab), ray)
+        closest(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        closest(nodes, tris, &avx::Avx::<false>::new(&slab), ray)
+        closest(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -326,15 +349,15 @@ fn intersect_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> Option<RawHi
 /// included (see [`intersect_avx`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn occluded_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> bool {
+fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
     if nodes.is_empty() {
         return false;
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        any_below(nodes, tris, &avx::Avx::<true>::new(&slab), ray)
+        any_below(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        any_below(nodes, tris, &avx::Avx::<false>::new(&slab), ray)
+        any_below(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -350,7 +373,7 @@ fn occluded_avx(nodes: &[Node<8>], tris: &[LeafTri], ray: &Ray) -> bool {
 /// without its permutation, shear and divisions, and no `Option` is checked per
 /// leaf (that form cost 6–9% on the bunny).
 #[inline(always)]
-fn closest<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl Lanes<W>, ray: &Ray) -> Option<RawHit> {
+fn closest<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl Lanes<W>, ray: &Ray) -> Option<RawHit> {
     let mut stack = Stack::<Entry>::new();
     let mut sp = 0;
     // The subtree being entered: (child, count), count 0 for an inner node.
@@ -378,7 +401,7 @@ fn closest<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl Lan
             }
         } else {
             debug_assert!(count != EMPTY);
-            test_leaf(&tris[child as usize..(child + count) as usize], &mut w, &mut best);
+            test_leaf(blocks, child, count, &mut w, &mut best);
         }
         let Some(next) = pop(&stack, &mut sp, w.t_max) else { return best };
         (child, count) = next;
@@ -460,45 +483,60 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
         && let Nodes::W8(nodes) = &bvh.nodes
     {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
-        return unsafe { occluded_avx(nodes, &bvh.tris, ray) };
+        return unsafe { occluded_avx(nodes, &bvh.blocks, ray) };
     }
     if let Some((first, count)) = bvh.root_leaf {
         let Some(w) = WatertightRay::new(ray) else { return false };
-        return any_hit(&bvh.tris[first as usize..(first + count) as usize], &w);
+        return any_hit(&bvh.blocks, first, count, &w);
     }
     if bvh.nodes.is_empty() {
         return false;
     }
     let slab = Slab4::new(ray);
-    let tris = &bvh.tris;
+    let blocks = &bvh.blocks;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), ray),
-        (Nodes::W4(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), ray),
-        (Nodes::W8(nodes), false) => any_below(nodes, tris, &Sse::<false>(&slab), ray),
-        (Nodes::W8(nodes), true) => any_below(nodes, tris, &Sse::<true>(&slab), ray),
+        (Nodes::W4(nodes), false) => any_below(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => any_below(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => any_below(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => any_below(nodes, blocks, &Sse::<true>(&slab), ray),
     }
 }
 
-/// Whether any of a leaf's triangles is hit (the permutation matched once).
+/// Whether any of a leaf's triangles is hit (the permutation matched once, four
+/// triangles at a time as in [`test_leaf`]).
 #[inline(always)]
-fn any_hit(tris: &[LeafTri], w: &WatertightRay) -> bool {
-    with_axes!(w.axes(), any_hit_axes(tris, w))
+fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &WatertightRay) -> bool {
+    with_axes!(w.axes(), any_hit_axes(leaf_blocks(blocks, first, count), count, w))
 }
 
 #[inline(always)]
-fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(tris: &[LeafTri], w: &WatertightRay) -> bool {
-    tris.iter().any(|tri| {
-        counters::prim_test();
-        let [a, b, c] = tri.v.map(Vec3::from_array);
-        w.intersect_axes::<KX, KY, KZ>(a, b, c).is_some()
-    })
+fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(
+    blocks: &[Tri4],
+    mut left: u32,
+    w: &WatertightRay,
+) -> bool {
+    for block in blocks {
+        let live = live_lanes(left);
+        left = left.saturating_sub(4);
+        counters::prim_tests(live.count_ones());
+        let (mask, edges) = w.edges4_axes::<KX, KY, KZ>(&block.v);
+        let mut mask = mask & live;
+        while mask != 0 {
+            let lane = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            if w.decide_lane_axes::<KZ>(&block.v, &edges, lane).is_some() {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
 /// the first hit ends the query, so ordering would cost without paying). As in
 /// [`closest`], the watertight ray is formed at the first leaf.
 #[inline(always)]
-fn any_below<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl Lanes<W>, ray: &Ray) -> bool {
+fn any_below<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl Lanes<W>, ray: &Ray) -> bool {
     let mut stack = Stack::<u32>::new();
     let mut sp = 0;
     counters::node_visit();
@@ -532,7 +570,7 @@ fn any_below<const W: usize>(nodes: &[Node<W>], tris: &[LeafTri], lanes: &impl L
             if n.count[lane] == 0 {
                 stack.set(sp, n.child[lane]);
                 sp += 1;
-            } else if any_hit(&tris[n.child[lane] as usize..(n.child[lane] + n.count[lane]) as usize], &w) {
+            } else if any_hit(blocks, n.child[lane], n.count[lane], &w) {
                 return true;
             }
         }
