@@ -1,8 +1,10 @@
 //! Top-down SAH construction of the binary tree.
 //!
 //! Cost of a split (MacDonald & Booth 1990), with unit primitive-test cost:
-//! C = C_t + (A_L·N_L + A_R·N_R) / A, against C_leaf = N. A node becomes a leaf when
-//! it is small enough (≤ `max_leaf`) and no split is cheaper, or at `max_depth`.
+//! C = C_t + (A_L·N_L + A_R·N_R) / A, against C_leaf = N, N counted in blocks
+//! of primitives tested together (see [`build_binary_refs`]). A node becomes a
+//! leaf when it is small enough (≤ `max_leaf`) and no split is cheaper, or at
+//! `max_depth`.
 //! A node whose centroids all coincide (many identical primitives) is halved by
 //! count, so such input still gives leaves of bounded size and a balanced tree.
 //!
@@ -82,18 +84,22 @@ const EMPTY_BIN: Bin = Bin { bounds: Box3::EMPTY, count: 0 };
 type Bins = [[Bin; MAX_BINS]; 3];
 
 pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
-    let (nodes, refs) = build_binary(info, cfg);
+    let (nodes, refs) = build_binary_refs(info.bounded.iter().map(|&i| (info.bounds[i as usize], i)), cfg, 1);
     Bvh::from_parts(nodes, refs, info.unbounded.clone())
 }
 
-/// The binary tree, flattened depth-first, and the primitive numbers in leaf order.
-pub(crate) fn build_binary(info: &PrimInfo, cfg: &BvhConfig) -> (Vec<Node>, Vec<u32>) {
-    build_binary_refs(info.bounded.iter().map(|&i| (info.bounds[i as usize], i)), cfg)
-}
-
-/// [`build_binary`] over references `(box, primitive)`: several may name the same
+/// The binary tree over references `(box, primitive)`, flattened depth-first, and
+/// the primitive numbers in leaf order. Several references may name the same
 /// primitive, with boxes that together cover it (pre-split triangles).
-pub(crate) fn build_binary_refs(refs: impl Iterator<Item = (Aabb, u32)>, cfg: &BvhConfig) -> (Vec<Node>, Vec<u32>) {
+///
+/// A leaf tests its primitives in blocks of `block` (1, or 4 for the SIMD
+/// leaves of the wide BVH), so a leaf of n costs ⌈n / block⌉ tests in the SAH
+/// (Embree's `sahBlockSize`): a split that leaves a block half empty gains less.
+pub(crate) fn build_binary_refs(
+    refs: impl Iterator<Item = (Aabb, u32)>,
+    cfg: &BvhConfig,
+    block: u32,
+) -> (Vec<Node>, Vec<u32>) {
     let mut prims: Vec<PrimRef> = refs.map(|(b, id)| PrimRef { min: b.min.into(), max: b.max.into(), id }).collect();
     let mut nodes = Vec::with_capacity(2 * prims.len() / cfg.max_leaf.max(1) + 1);
     if !prims.is_empty() {
@@ -105,7 +111,7 @@ pub(crate) fn build_binary_refs(refs: impl Iterator<Item = (Aabb, u32)>, cfg: &B
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
         let mut bins = alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]);
-        let mut b = Builder { cfg, max_depth, nodes: &mut nodes, bins: &mut bins };
+        let mut b = Builder { cfg, max_depth, block: block.max(1), nodes: &mut nodes, bins: &mut bins };
         b.node(&mut prims, 0, 0, bounds, centers);
     }
     nodes.shrink_to_fit();
@@ -115,6 +121,8 @@ pub(crate) fn build_binary_refs(refs: impl Iterator<Item = (Aabb, u32)>, cfg: &B
 struct Builder<'a> {
     cfg: &'a BvhConfig,
     max_depth: usize,
+    /// Primitives tested as one (see [`build_binary_refs`]).
+    block: u32,
     nodes: &'a mut Vec<Node>,
     bins: &'a mut Bins,
 }
@@ -150,11 +158,13 @@ impl Builder<'_> {
             return;
         }
         let split = match self.cfg.builder {
-            SahBuilder::Binned(bins) => binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.bins),
-            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg),
+            SahBuilder::Binned(bins) => {
+                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.block, self.bins)
+            }
+            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.block),
         };
         let split = match split {
-            Some(s) if n > self.cfg.max_leaf || s.cost < n as f32 => s,
+            Some(s) if n > self.cfg.max_leaf || s.cost < (n as u32).div_ceil(self.block) as f32 => s,
             None if n > self.cfg.max_leaf => median_split(prims),
             _ => return, // stays a leaf
         };
@@ -216,6 +226,7 @@ fn binned_split(
     centers: &Box3,
     bins: usize,
     cfg: &BvhConfig,
+    block: u32,
     bin: &mut Bins,
 ) -> Option<Split> {
     let (lo, scale) = bin_params(centers, bins);
@@ -260,8 +271,8 @@ fn binned_split(
             if cnt == 0 || right_count[k] == 0 {
                 continue;
             }
-            let cost =
-                cfg.traversal_cost + (acc.half_area() * cnt as f32 + right_area[k] * right_count[k] as f32) / parent;
+            let (l, r) = (cnt.div_ceil(block) as f32, right_count[k].div_ceil(block) as f32);
+            let cost = cfg.traversal_cost + (acc.half_area() * l + right_area[k] * r) / parent;
             if best.as_ref().is_none_or(|s| cost < s.cost) {
                 best = Some(Split { axis, at: k, cost, children: None, median: false });
             }
@@ -276,7 +287,7 @@ fn binned_split(
 }
 
 /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
-fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig) -> Option<Split> {
+fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block: u32) -> Option<Split> {
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let n = prims.len();
     let mut right_area = alloc::vec![0.0f32; n];
@@ -299,7 +310,8 @@ fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig) -> Option<
             if c(k - 1) == c(k) {
                 continue;
             }
-            let cost = cfg.traversal_cost + (acc.half_area() * k as f32 + right_area[k] * (n - k) as f32) / parent;
+            let (l, r) = ((k as u32).div_ceil(block) as f32, ((n - k) as u32).div_ceil(block) as f32);
+            let cost = cfg.traversal_cost + (acc.half_area() * l + right_area[k] * r) / parent;
             if best.as_ref().is_none_or(|s| cost < s.cost) {
                 best = Some(Split { axis, at: k, cost, children: None, median: false });
             }

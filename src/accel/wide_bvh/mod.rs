@@ -119,7 +119,7 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
             Some(mesh) => {
                 let info = PrimInfo::new(mesh);
                 let refs = presplit::presplit(mesh, &info.bounded, &info.bounds, config.split_budget);
-                let (binary, order) = build_binary_refs(refs.into_iter(), config);
+                let (binary, order) = build_binary_refs(refs.into_iter(), config, 4);
                 collapse::collapse(mesh, &binary, &order, config.width)
             }
             None => WideBvh {
