@@ -39,7 +39,7 @@ pub use polygon::{FillRule, Polygon};
 pub use quadric::Quadric;
 pub use sphere::Sphere;
 pub use torus::{QuarticSolver, Torus, TorusQuartic};
-pub(crate) use triangle::{Axes, with_axes};
+pub(crate) use triangle::Axes;
 pub use triangle::{Triangle, WatertightRay};
 pub(crate) use triangle4::Coords4;
 

@@ -29,8 +29,7 @@ pub(crate) enum Axes {
 }
 
 /// `f::<KX, KY, KZ>(args)` with the constant axes of the permutation `axes`
-/// (an [`Axes`]): the one place that maps each permutation to its constants, for
-/// every caller that picks a fixed-axis copy of the watertight test.
+/// (an [`Axes`]): the one place that maps each permutation to its constants.
 macro_rules! with_axes {
     ($axes:expr, $($f:ident)::+ ($($arg:expr),* $(,)?)) => {
         match $axes {
@@ -43,7 +42,6 @@ macro_rules! with_axes {
         }
     };
 }
-pub(crate) use with_axes;
 
 /// 2⁻¹⁰⁰: below it a product may have underflowed f32 (it then carries up to
 /// 2⁻¹⁵⁰ absolute, any relative error), so an edge function's sign says nothing
@@ -55,14 +53,14 @@ const TINY: f32 = 7.888_609e-31;
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
-    pub(super) origin: Vec3,
+    origin: Vec3,
     dir: Vec3,
     /// 1/dir in f64, for the clamp of t to the triangle's box.
     inv_dir: DVec3,
     kx: usize,
     kz: usize,
-    pub(super) sx: f32,
-    pub(super) sy: f32,
+    sx: f32,
+    sy: f32,
     sz: f32,
     /// Interval of the original ray.
     pub t_min: f32,
@@ -131,6 +129,18 @@ impl WatertightRay {
         }
     }
 
+    /// The permutation (kx, ky, kz), the origin's coordinates on those axes and
+    /// the shear (sx, sy): what a test of many triangles at once needs of the ray.
+    /// The axes come as array indices below 3 (`min(2)`: they are, and the
+    /// compiler then checks no bounds where they index).
+    #[inline(always)]
+    pub(crate) fn shear(&self) -> ([usize; 3], [f32; 3], [f32; 2]) {
+        let (kx, kz) = (self.kx.min(2), self.kz.min(2));
+        let ky = (3usize.wrapping_sub(kx).wrapping_sub(kz)).min(2);
+        let o = self.origin.to_array();
+        ([kx, ky, kz], [o[kx], o[ky], o[kz]], [self.sx, self.sy])
+    }
+
     /// [`WatertightRay::intersect`] with the axes `KX`, `KY`, `KZ`, which must be
     /// those of [`axes`](Self::axes).
     #[inline(always)]
@@ -154,22 +164,23 @@ impl WatertightRay {
         let e0 = cx * by - cy * bx; // opposite v0
         let e1 = ax * cy - ay * cx; // opposite v1
         let e2 = bx * ay - by * ax; // opposite v2
-        self.decide_axes::<KZ>([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
+        self.decide(kz, [v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
     }
 
     /// The rest of [`WatertightRay::intersect_axes`] from its f32 values: the
+    /// depth axis `kz` (the only axis it needs, on a cold path), the
     /// vertices `v`, their depths (vᵢ − o)_kz, the sheared (x, y) of each and
     /// the edge functions `e` opposite each. Shared with the four-lane test
     /// ([`super::triangle4`]), which forms these values lane by lane the same way.
     #[inline(always)]
-    pub(crate) fn decide_axes<const KZ: usize>(
+    pub(crate) fn decide(
         &self,
+        kz: usize,
         v: [Vec3; 3],
         depth: [f32; 3],
         sheared: [f32; 6],
         e: [f32; 3],
     ) -> Option<(f32, f32, f32)> {
-        let kz = KZ;
         let [v0, v1, v2] = v;
         let [ax, ay, bx, by, cx, cy] = sheared;
         let [mut e0, mut e1, mut e2] = e;

@@ -8,7 +8,7 @@
 //! (IEEE-754 rounds each the same in a lane as alone; Rust does not contract
 //! to FMA), so a lane the mask leaves out is one the scalar test rejects by its
 //! signs, and a lane kept is decided by the scalar test's own remainder
-//! ([`WatertightRay::decide_axes`]) from these values: the answers are the scalar
+//! ([`WatertightRay::decide`]) from these values: the answers are the scalar
 //! test's, bit for bit.
 
 use super::WatertightRay;
@@ -28,17 +28,17 @@ pub(crate) struct Edges4 {
 }
 
 impl WatertightRay {
-    /// The edge functions of the four triangles `v` with the axes `KX`, `KY`,
-    /// `KZ` (those of [`WatertightRay::axes`]), and the mask of the lanes the
-    /// scalar test would not reject by their signs: all three of one sign, or
-    /// zero.
+    /// The edge functions of the four triangles `v`, and the mask of the lanes
+    /// the scalar test would not reject by their signs: all three of one sign,
+    /// or zero. The axes index the block's rows at run time (plain loads; no
+    /// copy per permutation is needed, nor a dispatch on it per leaf).
     #[inline(always)]
-    pub(crate) fn edges4_axes<const KX: usize, const KY: usize, const KZ: usize>(&self, v: &Coords4) -> (u32, Edges4) {
-        let (sx, sy) = (Vec4::splat(self.sx), Vec4::splat(self.sy));
-        let o = self.origin;
-        let rel = |j: usize, k: usize| Vec4::from_array(v[j][k]) - Vec4::splat(o[k]);
+    pub(crate) fn edges4(&self, v: &Coords4) -> (u32, Edges4) {
+        let ([kx, ky, kz], o, [sx, sy]) = self.shear();
+        let (sx, sy) = (Vec4::splat(sx), Vec4::splat(sy));
+        let rel = |j: usize, k: usize, o: f32| Vec4::from_array(v[j][k]) - Vec4::splat(o);
         let vertex = |j: usize| {
-            let (x, y, z) = (rel(j, KX), rel(j, KY), rel(j, KZ));
+            let (x, y, z) = (rel(j, kx, o[0]), rel(j, ky, o[1]), rel(j, kz, o[2]));
             (x - sx * z, y - sy * z, z)
         };
         let (ax, ay, az) = vertex(0);
@@ -63,16 +63,12 @@ impl WatertightRay {
         (mask, edges)
     }
 
-    /// The scalar test's answer for `lane` of [`edges4_axes`](Self::edges4_axes).
+    /// The scalar test's answer for `lane` of [`edges4`](Self::edges4).
     #[inline(always)]
-    pub(crate) fn decide_lane_axes<const KZ: usize>(
-        &self,
-        v: &Coords4,
-        edges: &Edges4,
-        lane: usize,
-    ) -> Option<(f32, f32, f32)> {
+    pub(crate) fn decide_lane(&self, v: &Coords4, edges: &Edges4, lane: usize) -> Option<(f32, f32, f32)> {
         let vertex = |j: usize| Vec3::new(v[j][0][lane], v[j][1][lane], v[j][2][lane]);
-        self.decide_axes::<KZ>(
+        self.decide(
+            self.shear().0[2],
             [vertex(0), vertex(1), vertex(2)],
             edges.depth.map(|d| d[lane]),
             edges.sheared.map(|s| s[lane]),
@@ -86,7 +82,7 @@ mod tests {
     use super::Coords4;
     use crate::Ray;
     use crate::render::Pcg32;
-    use crate::shape::{WatertightRay, with_axes};
+    use crate::shape::WatertightRay;
     use glam::Vec3;
 
     /// A coordinate: mostly moderate, sometimes 0, tiny, huge or a shared value.
@@ -102,16 +98,13 @@ mod tests {
         }
     }
 
-    fn four_lanes<const KX: usize, const KY: usize, const KZ: usize>(
-        w: &WatertightRay,
-        v: &Coords4,
-    ) -> [Option<(u32, u32, u32)>; 4] {
-        let (mask, edges) = w.edges4_axes::<KX, KY, KZ>(v);
+    fn four_lanes(w: &WatertightRay, v: &Coords4) -> [Option<(u32, u32, u32)>; 4] {
+        let (mask, edges) = w.edges4(v);
         core::array::from_fn(|lane| {
             if mask & (1 << lane) == 0 {
                 return None;
             }
-            w.decide_lane_axes::<KZ>(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
+            w.decide_lane(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
         })
     }
 
@@ -147,13 +140,13 @@ mod tests {
             let Some(w) = WatertightRay::new(&Ray::with_interval(o, target - o, t_min, f32::INFINITY)) else {
                 continue;
             };
-            let got = with_axes!(w.axes(), four_lanes(&w, &v));
+            let got = four_lanes(&w, &v);
             for (lane, t) in tris.iter().enumerate() {
                 let want = w.intersect(t[0], t[1], t[2]).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()));
                 assert_eq!(got[lane], want, "lane {lane}: {t:?} {w:?}");
                 hits += usize::from(want.is_some());
             }
-            masked += with_axes!(w.axes(), WatertightRay::edges4_axes(&w, &v)).0.count_zeros() as usize - 28;
+            masked += w.edges4(&v).0.count_zeros() as usize - 28;
         }
         assert!(hits > 30_000 && masked > 50_000, "the cases must hit and be masked: {hits} hits, {masked} masked");
     }

@@ -7,7 +7,6 @@ use super::{EMPTY, Node, Nodes, Tri4, WideBvh};
 use crate::accel::counters;
 use crate::numeric::gamma;
 use crate::shape::WatertightRay;
-use crate::shape::with_axes;
 use crate::{Ray, SlabRay};
 use glam::{Vec3, Vec4};
 
@@ -240,30 +239,20 @@ fn live_lanes(left: u32) -> u32 {
 
 /// The closest hit of a leaf's triangles, `w.t_max` lowered to it, four at a
 /// time: the lanes the four-lane edge test keeps are decided in lane order, as
-/// the scalar test would one by one. The ray's axis permutation is matched once
-/// per leaf, not per triangle.
+/// the scalar test would one by one.
 #[inline(always)]
 fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
-    with_axes!(w.axes(), test_leaf_axes(leaf_blocks(blocks, first, count), count, w, best))
-}
-
-#[inline(always)]
-fn test_leaf_axes<const KX: usize, const KY: usize, const KZ: usize>(
-    blocks: &[Tri4],
-    mut left: u32,
-    w: &mut WatertightRay,
-    best: &mut Option<RawHit>,
-) {
-    for block in blocks {
+    let mut left = count;
+    for block in leaf_blocks(blocks, first, count) {
         let live = live_lanes(left);
         left = left.saturating_sub(4);
         counters::prim_tests(live.count_ones());
-        let (mask, edges) = w.edges4_axes::<KX, KY, KZ>(&block.v);
+        let (mask, edges) = w.edges4(&block.v);
         let mut mask = mask & live;
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            if let Some((t, u, v)) = w.decide_lane_axes::<KZ>(&block.v, &edges, lane) {
+            if let Some((t, u, v)) = w.decide_lane(&block.v, &edges, lane) {
                 w.t_max = t;
                 *best = Some(RawHit { t, u, v, prim: block.prim[lane] });
             }
@@ -502,29 +491,20 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     }
 }
 
-/// Whether any of a leaf's triangles is hit (the permutation matched once, four
-/// triangles at a time as in [`test_leaf`]).
+/// Whether any of a leaf's triangles is hit (four at a time as in [`test_leaf`]).
 #[inline(always)]
 fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &WatertightRay) -> bool {
-    with_axes!(w.axes(), any_hit_axes(leaf_blocks(blocks, first, count), count, w))
-}
-
-#[inline(always)]
-fn any_hit_axes<const KX: usize, const KY: usize, const KZ: usize>(
-    blocks: &[Tri4],
-    mut left: u32,
-    w: &WatertightRay,
-) -> bool {
-    for block in blocks {
+    let mut left = count;
+    for block in leaf_blocks(blocks, first, count) {
         let live = live_lanes(left);
         left = left.saturating_sub(4);
         counters::prim_tests(live.count_ones());
-        let (mask, edges) = w.edges4_axes::<KX, KY, KZ>(&block.v);
+        let (mask, edges) = w.edges4(&block.v);
         let mut mask = mask & live;
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            if w.decide_lane_axes::<KZ>(&block.v, &edges, lane).is_some() {
+            if w.decide_lane(&block.v, &edges, lane).is_some() {
                 return true;
             }
         }
