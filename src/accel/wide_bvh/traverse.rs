@@ -422,6 +422,7 @@ fn enter<const W: usize>(
     sp: &mut usize,
 ) -> (u32, u32) {
     debug_assert!(mask != 0);
+    let all = mask;
     let a = mask.trailing_zeros() as usize;
     mask &= mask - 1;
     if mask == 0 {
@@ -439,29 +440,29 @@ fn enter<const W: usize>(
         *sp += 1;
         return (near.0, near.1);
     }
-    let base = *sp;
-    stack.set(base, ea);
-    stack.set(base + 1, eb);
-    let mut top = base + 2;
-    while mask != 0 {
-        let lane = mask.trailing_zeros() as usize;
-        mask &= mask - 1;
-        stack.set(top, (n.child[lane], n.count[lane], tn[lane]));
-        top += 1;
-    }
-    // Insertion sort of the run, farthest at the bottom; a later lane goes below
-    // an equally near earlier one, so that it pops after it.
-    for i in base + 1..top {
-        let e = stack.get(i);
-        let mut j = i;
-        while j > base && stack.get(j - 1).2 <= e.2 {
-            stack.set(j, stack.get(j - 1));
-            j -= 1;
+    // Three or more: each goes straight to its place in the run, farthest at the
+    // bottom, by its rank in (distance, lane) order, counted in SIMD lanes
+    // (the insertion sort this replaces mispredicted ~100 times per bounce ray
+    // on `thin_triangles`, where most nodes have several children hit). A later
+    // lane goes below an equally near earlier one, so that it pops after it.
+    let top = *sp + all.count_ones() as usize - 1;
+    let groups: [Vec4; 2] =
+        core::array::from_fn(|g| if 4 * g < W { Vec4::from_slice(&tn[4 * g..]) } else { Vec4::ZERO });
+    let mut left = all;
+    while left != 0 {
+        let i = left.trailing_zeros() as usize;
+        left &= left - 1;
+        let ti = Vec4::splat(tn[i]);
+        let (mut nearer, mut tied) = (0, 0);
+        for (g, t) in groups.iter().enumerate().take(W / 4) {
+            nearer |= t.cmplt(ti).bitmask() << (4 * g);
+            tied |= t.cmpeq(ti).bitmask() << (4 * g);
         }
-        stack.set(j, e);
+        let rank = (nearer & all).count_ones() + (tied & all & ((1 << i) - 1)).count_ones();
+        stack.set(top - rank as usize, (n.child[i], n.count[i], tn[i]));
     }
-    *sp = top - 1;
-    let e = stack.get(*sp);
+    *sp = top;
+    let e = stack.get(top);
     (e.0, e.1)
 }
 
