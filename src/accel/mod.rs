@@ -27,7 +27,7 @@ mod wide_bvh;
 pub use any::{AUTO_BRUTE_MAX, AccelKind, AnyAccel};
 pub use brute::BruteForce;
 pub use bsp::{Bsp, BspConfig, BspNaive};
-pub use bvh::{Bvh, BvhConfig, SahBuilder};
+pub use bvh::{Bvh, BvhConfig, SahBuilder, WIDE_NODE_SHARE};
 pub use grid::{Grid, GridConfig};
 pub use kdtree::{KdTree, KdTreeConfig};
 pub use octree::{LeafVisit, MAX_DEPTH as OCTREE_MAX_DEPTH, Octree, OctreeConfig};

@@ -32,6 +32,8 @@ pub struct BvhConfig {
     /// A node with at most this many primitives may become a leaf.
     pub max_leaf: usize,
     /// Cost of visiting a node, relative to one primitive test (SAH's C_t).
+    /// The wide BVH builds its binary tree with [`WIDE_NODE_SHARE`] of it,
+    /// relative to one block of four triangles.
     pub traversal_cost: f32,
     /// Nodes this deep become leaves whatever their size (and bound the stack).
     pub max_depth: usize,
@@ -56,6 +58,16 @@ impl Default for BvhConfig {
         }
     }
 }
+
+/// The share of [`BvhConfig::traversal_cost`] that a binary node costs in the
+/// SAH of the tree the wide BVH collapses: there a binary node has no test of
+/// its own, its box being one lane of its wide parent's test, and about three
+/// binary levels share one wide node. Measured (callgrind, docs/accel.md):
+/// 0.2 against 1.0 takes 20–37% fewer instructions on `cornell_box` camera
+/// and shadow rays (walls far apart are no longer kept in one leaf of four)
+/// and 0–1% fewer on the other shared meshes; 0.33 is worse than both on
+/// `cornell_box` camera rays.
+pub const WIDE_NODE_SHARE: f32 = 0.2;
 
 /// The deepest a BVH goes (and the traversal stack's size).
 pub const MAX_DEPTH: usize = 64;

@@ -14,7 +14,7 @@ mod collapse;
 mod presplit;
 mod traverse;
 
-use super::bvh::{BvhConfig, build_binary_refs};
+use super::bvh::{BvhConfig, WIDE_NODE_SHARE, build_binary_refs};
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};
@@ -119,7 +119,8 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
             Some(mesh) => {
                 let info = PrimInfo::new(mesh);
                 let refs = presplit::presplit(mesh, &info.bounded, &info.bounds, config.split_budget);
-                let (binary, order) = build_binary_refs(refs.into_iter(), config, 4);
+                let binary_config = BvhConfig { traversal_cost: config.traversal_cost * WIDE_NODE_SHARE, ..*config };
+                let (binary, order) = build_binary_refs(refs.into_iter(), &binary_config, 4);
                 collapse::collapse(mesh, &binary, &order, config.width)
             }
             None => WideBvh {
