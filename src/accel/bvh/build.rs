@@ -92,7 +92,7 @@ pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
 /// the primitive numbers in leaf order. Several references may name the same
 /// primitive, with boxes that together cover it (pre-split triangles).
 ///
-/// A leaf tests its primitives in blocks of `block` (1, or 4 for the SIMD
+/// A leaf tests its primitives in blocks of `block` (a power of two: 1, or 4 for the SIMD
 /// leaves of the wide BVH), so a leaf of n costs ⌈n / block⌉ tests in the SAH
 /// (Embree's `sahBlockSize`): a split that leaves a block half empty gains less.
 pub(crate) fn build_binary_refs(
@@ -111,7 +111,9 @@ pub(crate) fn build_binary_refs(
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
         let mut bins = alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]);
-        let mut b = Builder { cfg, max_depth, block: block.max(1), nodes: &mut nodes, bins: &mut bins };
+        debug_assert!(block.is_power_of_two());
+        let block_shift = block.max(1).trailing_zeros();
+        let mut b = Builder { cfg, max_depth, block_shift, nodes: &mut nodes, bins: &mut bins };
         b.node(&mut prims, 0, 0, bounds, centers);
     }
     nodes.shrink_to_fit();
@@ -121,8 +123,8 @@ pub(crate) fn build_binary_refs(
 struct Builder<'a> {
     cfg: &'a BvhConfig,
     max_depth: usize,
-    /// Primitives tested as one (see [`build_binary_refs`]).
-    block: u32,
+    /// log₂ of the primitives tested as one (see [`build_binary_refs`]).
+    block_shift: u32,
     nodes: &'a mut Vec<Node>,
     bins: &'a mut Bins,
 }
@@ -159,12 +161,12 @@ impl Builder<'_> {
         }
         let split = match self.cfg.builder {
             SahBuilder::Binned(bins) => {
-                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.block, self.bins)
+                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.block_shift, self.bins)
             }
-            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.block),
+            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.block_shift),
         };
         let split = match split {
-            Some(s) if n > self.cfg.max_leaf || s.cost < (n as u32).div_ceil(self.block) as f32 => s,
+            Some(s) if n > self.cfg.max_leaf || s.cost < blocks(n as u32, self.block_shift) => s,
             None if n > self.cfg.max_leaf => median_split(prims),
             _ => return, // stays a leaf
         };
@@ -178,7 +180,8 @@ impl Builder<'_> {
                 let bins = bins_for(bins, n);
                 let (lo, scale) = bin_params(&centers, bins);
                 let a = split.axis;
-                let (mid, lc, rc) = partition_centers(prims, |c| bin_index(c[a], lo[a], scale[a], bins) < split.at);
+                let top = Vec3A::splat((bins - 1) as f32);
+                let (mid, lc, rc) = partition_centers(prims, |c| bins_of(c, lo, scale, top)[a] < split.at);
                 (mid, split.children.map(|[lb, rb]| [(lb, lc), (rb, rc)]))
             }
         };
@@ -213,9 +216,36 @@ fn bin_params(centers: &Box3, bins: usize) -> (Vec3A, Vec3A) {
     (centers.min, scale)
 }
 
+/// The bins of a doubled centroid `c` on the three axes: ⌊(c − lo)·scale⌋, at
+/// most `top` (the last bin; a NaN lane goes there too), truncated in SIMD lanes
+/// on x86-64: the saturating `f32 as usize` was ~12 instructions per axis, the
+/// largest cost of the binning pass (callgrind, bunny). c ≥ lo and scale ≥ 0,
+/// so the values truncated lie in [0, top].
 #[inline(always)]
-fn bin_index(c: f32, lo: f32, scale: f32, bins: usize) -> usize {
-    (((c - lo) * scale) as usize).min(bins - 1)
+fn bins_of(c: Vec3A, lo: Vec3A, scale: Vec3A, top: Vec3A) -> [usize; 3] {
+    let k = ((c - lo) * scale).min(top);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{__m128, __m128i, _mm_cvttps_epi32};
+        // SAFETY: SSE2 is part of every x86-64 CPU (the target's baseline).
+        let i = unsafe { _mm_cvttps_epi32(__m128::from(k)) };
+        // SAFETY: __m128i and [i32; 4] have the same size, and any bits are valid.
+        let i = unsafe { core::mem::transmute::<__m128i, [i32; 4]>(i) };
+        // `& (MAX_BINS - 1)` changes nothing (the values are below it) and spares
+        // the bounds checks where they index the bins.
+        [i[0], i[1], i[2]].map(|b| b as usize & (MAX_BINS - 1))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [k.x as usize, k.y as usize, k.z as usize]
+    }
+}
+
+/// ⌈n / block⌉ for a power-of-two `block` = 1 << `shift` (a division per bin
+/// boundary cost more than the rest of the SAH sweep).
+#[inline(always)]
+fn blocks(n: u32, shift: u32) -> f32 {
+    ((n + (1 << shift) - 1) >> shift) as f32
 }
 
 /// Wald 2007: centroids in `bins` equal bins per axis, all three axes in one pass;
@@ -226,7 +256,7 @@ fn binned_split(
     centers: &Box3,
     bins: usize,
     cfg: &BvhConfig,
-    block: u32,
+    block_shift: u32,
     bin: &mut Bins,
 ) -> Option<Split> {
     let (lo, scale) = bin_params(centers, bins);
@@ -238,56 +268,57 @@ fn binned_split(
     }
     let top = Vec3A::splat((bins - 1) as f32);
     for p in prims {
-        let k = ((p.center2() - lo) * scale).min(top);
+        let k = bins_of(p.center2(), lo, scale, top);
         for (axis, bins_a) in bin.iter_mut().enumerate() {
-            let b = &mut bins_a[k[axis] as usize];
+            let b = &mut bins_a[k[axis]];
             b.bounds.grow(p.min, p.max);
             b.count += 1;
         }
     }
-    let parent = bounds.half_area().max(f32::MIN_POSITIVE);
-    let mut best: Option<Split> = None;
+    // The best (A_L·N_L + A_R·N_R, axis, first bin of the right side): the cost's
+    // order without its division per boundary (C_t + x / A is monotone in x);
+    // the cost itself is formed once, for the winner.
+    let mut best: Option<(f32, usize, usize)> = None;
     for (axis, bins_a) in bin.iter().enumerate() {
         if scale[axis] == 0.0 {
             continue;
         }
         let bins_a = &bins_a[..bins];
-        // Right-to-left: area and count of bins k.. for every k.
+        // Right-to-left: area and blocks of bins k.. for every k.
         let mut right_area = [0.0f32; MAX_BINS];
-        let mut right_count = [0u32; MAX_BINS];
+        let mut right_blocks = [0.0f32; MAX_BINS];
         let mut acc = Box3::EMPTY;
         let mut cnt = 0;
         for k in (1..bins).rev() {
             acc = acc.union(bins_a[k].bounds);
             cnt += bins_a[k].count;
             right_area[k] = acc.half_area();
-            right_count[k] = cnt;
+            right_blocks[k] = blocks(cnt, block_shift);
         }
         let mut acc = Box3::EMPTY;
         let mut cnt = 0;
         for k in 1..bins {
             acc = acc.union(bins_a[k - 1].bounds);
             cnt += bins_a[k - 1].count;
-            if cnt == 0 || right_count[k] == 0 {
+            if cnt == 0 || right_blocks[k] == 0.0 {
                 continue;
             }
-            let (l, r) = (cnt.div_ceil(block) as f32, right_count[k].div_ceil(block) as f32);
-            let cost = cfg.traversal_cost + (acc.half_area() * l + right_area[k] * r) / parent;
-            if best.as_ref().is_none_or(|s| cost < s.cost) {
-                best = Some(Split { axis, at: k, cost, children: None, median: false });
+            let weighted = acc.half_area() * blocks(cnt, block_shift) + right_area[k] * right_blocks[k];
+            if best.is_none_or(|b| weighted < b.0) {
+                best = Some((weighted, axis, k));
             }
         }
     }
+    let (weighted, axis, at) = best?;
+    let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     // The children's boxes from the winning axis's bins.
-    if let Some(s) = &mut best {
-        let side = |r: core::ops::Range<usize>| bin[s.axis][r].iter().fold(Box3::EMPTY, |b, x| b.union(x.bounds));
-        s.children = Some([side(0..s.at), side(s.at..bins)]);
-    }
-    best
+    let side = |r: core::ops::Range<usize>| bin[axis][r].iter().fold(Box3::EMPTY, |b, x| b.union(x.bounds));
+    let children = Some([side(0..at), side(at..bins)]);
+    Some(Split { axis, at, cost: cfg.traversal_cost + weighted / parent, children, median: false })
 }
 
 /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
-fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block: u32) -> Option<Split> {
+fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block_shift: u32) -> Option<Split> {
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let n = prims.len();
     let mut right_area = alloc::vec![0.0f32; n];
@@ -310,7 +341,7 @@ fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block: u32
             if c(k - 1) == c(k) {
                 continue;
             }
-            let (l, r) = ((k as u32).div_ceil(block) as f32, ((n - k) as u32).div_ceil(block) as f32);
+            let (l, r) = (blocks(k as u32, block_shift), blocks((n - k) as u32, block_shift));
             let cost = cfg.traversal_cost + (acc.half_area() * l + right_area[k] * r) / parent;
             if best.as_ref().is_none_or(|s| cost < s.cost) {
                 best = Some(Split { axis, at: k, cost, children: None, median: false });
