@@ -1,6 +1,6 @@
 //! Four triangles against one watertight ray at once: the translation, shear and
-//! edge functions of [`WatertightRay::intersect`] in four SIMD lanes (SSE through
-//! glam's `Vec4` on x86, scalar elsewhere), so that a leaf's misses are told apart
+//! edge functions of [`WatertightRay::intersect`] in four SIMD lanes (glam's
+//! `Vec4`: SSE2 on x86-64, NEON on aarch64, else scalar), so that a leaf's misses are told apart
 //! by one mask instead of one unpredictable branch per triangle — Embree's
 //! `Triangle4` leaves (Wald et al. 2014) with Woop et al.'s watertight test.
 //!

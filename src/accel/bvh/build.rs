@@ -226,9 +226,10 @@ fn bins_of(c: Vec3A, lo: Vec3A, scale: Vec3A, top: Vec3A) -> [usize; 3] {
     let k = ((c - lo) * scale).min(top);
     #[cfg(target_arch = "x86_64")]
     {
-        use core::arch::x86_64::{__m128, __m128i, _mm_cvttps_epi32};
+        use core::arch::x86_64::{__m128i, _mm_cvttps_epi32, _mm_setr_ps};
         // SAFETY: SSE2 is part of every x86-64 CPU (the target's baseline).
-        let i = unsafe { _mm_cvttps_epi32(__m128::from(k)) };
+        // (`_mm_setr_ps`, not `__m128::from`: glam may be built without SSE2.)
+        let i = unsafe { _mm_cvttps_epi32(_mm_setr_ps(k.x, k.y, k.z, 0.0)) };
         // SAFETY: __m128i and [i32; 4] have the same size, and any bits are valid.
         let i = unsafe { core::mem::transmute::<__m128i, [i32; 4]>(i) };
         // `& (MAX_BINS - 1)` changes nothing (the values are below it) and spares
@@ -241,8 +242,8 @@ fn bins_of(c: Vec3A, lo: Vec3A, scale: Vec3A, top: Vec3A) -> [usize; 3] {
     }
 }
 
-/// ⌈n / block⌉ for a power-of-two `block` = 1 << `shift` (a division per bin
-/// boundary cost more than the rest of the SAH sweep).
+/// ⌈n / block⌉ for a power-of-two `block` = 1 << `shift` (two integer
+/// divisions per bin boundary cost more than the rest of the SAH sweep).
 #[inline(always)]
 fn blocks(n: u32, shift: u32) -> f32 {
     ((n + (1 << shift) - 1) >> shift) as f32
@@ -275,9 +276,12 @@ fn binned_split(
             b.count += 1;
         }
     }
-    // The best (A_L·N_L + A_R·N_R, axis, first bin of the right side): the cost's
-    // order without its division per boundary (C_t + x / A is monotone in x);
-    // the cost itself is formed once, for the winner.
+    // The best (A_L·N_L + A_R·N_R, axis, first bin of the right side): the
+    // cost's order without a division per boundary (C_t + x / A is monotone in
+    // x); the cost itself is formed once, for the winner. Where two costs round
+    // equal but their numerators differ, this takes the smaller numerator, not
+    // the first (+7% of the build's instructions to keep the old choice; found
+    // in review, on a grid mesh).
     let mut best: Option<(f32, usize, usize)> = None;
     for (axis, bins_a) in bin.iter().enumerate() {
         if scale[axis] == 0.0 {
@@ -311,10 +315,11 @@ fn binned_split(
     }
     let (weighted, axis, at) = best?;
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
+    let cost = cfg.traversal_cost + weighted / parent;
     // The children's boxes from the winning axis's bins.
     let side = |r: core::ops::Range<usize>| bin[axis][r].iter().fold(Box3::EMPTY, |b, x| b.union(x.bounds));
     let children = Some([side(0..at), side(at..bins)]);
-    Some(Split { axis, at, cost: cfg.traversal_cost + weighted / parent, children, median: false })
+    Some(Split { axis, at, cost, children, median: false })
 }
 
 /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.

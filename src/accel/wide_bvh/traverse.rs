@@ -1,5 +1,6 @@
-//! Single-ray traversal of the wide BVH: four slab tests at once (SSE lanes via
-//! glam's `Vec4`, scalar elsewhere; an 8-wide node is two such groups), children
+//! Single-ray traversal of the wide BVH: four slab tests at once (glam's `Vec4`
+//! lanes: SSE2 on x86-64, NEON on aarch64, else scalar; an 8-wide node is two
+//! such groups, or one AVX test), children
 //! entered nearest first, the others pushed with their entry distance so that a
 //! pop beyond the best hit is skipped without touching the node again.
 
@@ -353,9 +354,9 @@ fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
 /// The closest hit below the root `nodes[0]`.
 ///
 /// Children are entered nearest first, ties in lane order; a node with one child
-/// hit goes straight down, with two pushes the farther, with more pushes them
-/// all and sorts the pushed run in place (the nearest on top) — the common
-/// cases without a sort (Wald et al. 2014, Embree's BVH8 traversal).
+/// hit goes straight down, with two pushes the farther, with more puts each at
+/// its place by rank (the nearest on top) — the common cases without a sort
+/// (Wald et al. 2014, Embree's BVH8 traversal).
 ///
 /// The watertight ray is formed at the first leaf, in a second copy of the
 /// loop: a ray that reaches none (beside the mesh, or leaving it) is answered
@@ -459,6 +460,10 @@ fn enter<const W: usize>(
             tied |= t.cmpeq(ti).bitmask() << (4 * g);
         }
         let rank = (nearer & all).count_ones() + (tied & all & ((1 << i) - 1)).count_ones();
+        // The ranks of the k lanes are distinct, so every slot of the run is
+        // written (`Stack::get` reads only written slots): (distance, lane) is a
+        // strict order, as no hit lane's distance is NaN (tn ≤ tf fails for NaN).
+        debug_assert!(!tn[i].is_nan());
         stack.set(top - rank as usize, (n.child[i], n.count[i], tn[i]));
     }
     *sp = top;
