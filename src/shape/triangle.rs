@@ -164,18 +164,16 @@ impl WatertightRay {
         let e0 = cx * by - cy * bx; // opposite v0
         let e1 = ax * cy - ay * cx; // opposite v1
         let e2 = bx * ay - by * ax; // opposite v2
-        self.decide(kz, [v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
+        self.decide([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
     }
 
     /// The rest of [`WatertightRay::intersect_axes`] from its f32 values: the
-    /// depth axis `kz` (the only axis it needs, on a cold path), the
     /// vertices `v`, their depths (vᵢ − o)_kz, the sheared (x, y) of each and
     /// the edge functions `e` opposite each. Shared with the four-lane test
     /// ([`super::triangle4`]), which forms these values lane by lane the same way.
     #[inline(always)]
     pub(crate) fn decide(
         &self,
-        kz: usize,
         v: [Vec3; 3],
         depth: [f32; 3],
         sheared: [f32; 6],
@@ -266,7 +264,7 @@ impl WatertightRay {
             // itself is a normal float, and then rounds to a wrong t, even to 0.
             let [az, bz, cz] = depth.map(|d| self.sz * d);
             let t = w * az + u * bz + v * cz;
-            if t.is_finite() { t as f64 } else { self.depth_average_f64(kz, [v0, v1, v2], [w, u, v]) }
+            if t.is_finite() { t as f64 } else { self.depth_average_f64([v0, v1, v2], [w, u, v]) }
         });
         if !(t > self.t_min && t < self.t_max) {
             return None;
@@ -281,7 +279,8 @@ impl WatertightRay {
     /// inlined it cost the hot test 5% more instructions.
     #[cold]
     #[inline(never)]
-    fn depth_average_f64(&self, kz: usize, v: [Vec3; 3], bary: [f32; 3]) -> f64 {
+    fn depth_average_f64(&self, v: [Vec3; 3], bary: [f32; 3]) -> f64 {
+        let kz = self.kz;
         let depth = |p: Vec3| (p[kz] as f64 - self.origin[kz] as f64) / self.dir[kz] as f64;
         bary[0] as f64 * depth(v[0]) + bary[1] as f64 * depth(v[1]) + bary[2] as f64 * depth(v[2])
     }

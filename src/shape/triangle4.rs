@@ -1,7 +1,8 @@
 //! Four triangles against one watertight ray at once: the translation, shear and
 //! edge functions of [`WatertightRay::intersect`] in four SIMD lanes (glam's
-//! `Vec4`: SSE2 on x86-64, NEON on aarch64, else scalar), so that a leaf's misses are told apart
-//! by one mask instead of one unpredictable branch per triangle — Embree's
+//! `Vec4`: SSE2 on x86-64, NEON on aarch64, else scalar), so that a leaf's
+//! misses are told apart by one mask instead of one unpredictable branch per
+//! triangle — Embree's
 //! `Triangle4` leaves (Wald et al. 2014) with Woop et al.'s watertight test.
 //!
 //! Lane for lane these are the scalar test's operations on the same f32 values
@@ -68,7 +69,6 @@ impl WatertightRay {
     pub(crate) fn decide_lane(&self, v: &Coords4, edges: &Edges4, lane: usize) -> Option<(f32, f32, f32)> {
         let vertex = |j: usize| Vec3::new(v[j][0][lane], v[j][1][lane], v[j][2][lane]);
         self.decide(
-            self.shear().0[2],
             [vertex(0), vertex(1), vertex(2)],
             edges.depth.map(|d| d[lane]),
             edges.sheared.map(|s| s[lane]),

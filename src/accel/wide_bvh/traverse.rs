@@ -238,11 +238,19 @@ fn live_lanes(left: u32) -> u32 {
     0b1111 >> (4 - left.min(4))
 }
 
-/// The closest hit of a leaf's triangles, `w.t_max` lowered to it, four at a
-/// time: the lanes the four-lane edge test keeps are decided in lane order, as
-/// the scalar test would one by one.
+/// The hits among a leaf's triangles, four at a time: the lanes the four-lane
+/// edge test keeps are decided in lane order by the scalar test's remainder,
+/// as the scalar test would one by one, with the ray as `found` leaves it.
+/// `found(w, prim, (t, u, v))` is told of each hit and says whether to stop;
+/// the answer is whether it did. The one walk of [`test_leaf`] and [`any_hit`].
 #[inline(always)]
-fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
+fn leaf_hits(
+    blocks: &[Tri4],
+    first: u32,
+    count: u32,
+    w: &mut WatertightRay,
+    mut found: impl FnMut(&mut WatertightRay, u32, (f32, f32, f32)) -> bool,
+) -> bool {
     let mut left = count;
     for block in leaf_blocks(blocks, first, count) {
         let live = live_lanes(left);
@@ -253,12 +261,24 @@ fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, bes
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            if let Some((t, u, v)) = w.decide_lane(&block.v, &edges, lane) {
-                w.t_max = t;
-                *best = Some(RawHit { t, u, v, prim: block.prim[lane] });
+            if let Some(hit) = w.decide_lane(&block.v, &edges, lane)
+                && found(w, block.prim[lane], hit)
+            {
+                return true;
             }
         }
     }
+    false
+}
+
+/// The closest hit of a leaf's triangles, `w.t_max` lowered to it.
+#[inline(always)]
+fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
+    leaf_hits(blocks, first, count, w, |w, prim, (t, u, v)| {
+        w.t_max = t;
+        *best = Some(RawHit { t, u, v, prim });
+        false
+    });
 }
 
 /// A pushed subtree: (child, count, entry distance).
@@ -481,8 +501,8 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
         return unsafe { occluded_avx(nodes, &bvh.blocks, ray) };
     }
     if let Some((first, count)) = bvh.root_leaf {
-        let Some(w) = WatertightRay::new(ray) else { return false };
-        return any_hit(&bvh.blocks, first, count, &w);
+        let Some(mut w) = WatertightRay::new(ray) else { return false };
+        return any_hit(&bvh.blocks, first, count, &mut w);
     }
     if bvh.nodes.is_empty() {
         return false;
@@ -497,25 +517,11 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     }
 }
 
-/// Whether any of a leaf's triangles is hit (four at a time as in [`test_leaf`]).
+/// Whether any of a leaf's triangles is hit (`w` is not changed: `&mut` only
+/// for the walk it shares with [`test_leaf`]).
 #[inline(always)]
-fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &WatertightRay) -> bool {
-    let mut left = count;
-    for block in leaf_blocks(blocks, first, count) {
-        let live = live_lanes(left);
-        left = left.saturating_sub(4);
-        counters::prim_tests(live.count_ones());
-        let (mask, edges) = w.edges4(&block.v);
-        let mut mask = mask & live;
-        while mask != 0 {
-            let lane = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            if w.decide_lane(&block.v, &edges, lane).is_some() {
-                return true;
-            }
-        }
-    }
-    false
+fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay) -> bool {
+    leaf_hits(blocks, first, count, w, |_, _, _| true)
 }
 
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
@@ -548,7 +554,7 @@ fn any_below<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl La
         n = &nodes[stack.get(sp) as usize];
         mask = lanes.test(n, ray.t_max).1;
     }
-    let Some(w) = WatertightRay::new(ray) else { return false };
+    let Some(mut w) = WatertightRay::new(ray) else { return false };
     loop {
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
@@ -556,7 +562,7 @@ fn any_below<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl La
             if n.count[lane] == 0 {
                 stack.set(sp, n.child[lane]);
                 sp += 1;
-            } else if any_hit(blocks, n.child[lane], n.count[lane], &w) {
+            } else if any_hit(blocks, n.child[lane], n.count[lane], &mut w) {
                 return true;
             }
         }
