@@ -164,15 +164,20 @@ impl WatertightRay {
         let e0 = cx * by - cy * bx; // opposite v0
         let e1 = ax * cy - ay * cx; // opposite v1
         let e2 = bx * ay - by * ax; // opposite v2
-        self.decide([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
+        self.decide::<false>([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
     }
 
     /// The rest of [`WatertightRay::intersect_axes`] from its f32 values: the
     /// vertices `v`, their depths (vᵢ − o)_kz, the sheared (x, y) of each and
     /// the edge functions `e` opposite each. Shared with the four-lane test
     /// ([`super::triangle4`]), which forms these values lane by lane the same way.
+    ///
+    /// `ANY_HIT`: only whether there is a hit is asked (the occlusion query).
+    /// Whether the answer is `Some` is then the same, but a hit whose t must lie
+    /// inside the ray's interval is answered without forming t, and its values
+    /// are not the hit's: t is the f32 entry of the triangle's box, u = v = 0.
     #[inline(always)]
-    pub(crate) fn decide(
+    pub(crate) fn decide<const ANY_HIT: bool>(
         &self,
         v: [Vec3; 3],
         depth: [f32; 3],
@@ -246,6 +251,17 @@ impl WatertightRay {
         let interval = box_interval(corners.0, corners.1, self.inv_dir);
         if interval.0 <= interval.1 && (interval.1 <= self.t_min as f64 || interval.0 >= self.t_max as f64) {
             return None;
+        }
+        // The final t is that interval's clamp of a t that is not NaN (the plane
+        // t has den ≠ 0; the watertight t falls back to a finite f64 one),
+        // rounded to f32; rounding is monotone, so t ∈ [f32(enter), f32(leave)].
+        // Where that lies inside (t_min, t_max), so does t: a shadow ray's
+        // occluder between its two ends needs no plane t (the f64 normal, dot
+        // products and division below).
+        let inside =
+            |(enter, leave): (f64, f64)| enter <= leave && (enter as f32) > self.t_min && (leave as f32) < self.t_max;
+        if ANY_HIT && inside(interval) {
+            return Some((interval.0 as f32, 0.0, 0.0));
         }
         let inv_det = 1.0 / det;
         let (w, u, v) = if inv_det.is_normal() {

@@ -64,11 +64,17 @@ impl WatertightRay {
         (mask, edges)
     }
 
-    /// The scalar test's answer for `lane` of [`edges4`](Self::edges4).
+    /// The scalar test's answer for `lane` of [`edges4`](Self::edges4)
+    /// (`ANY_HIT`: see [`decide`](Self::decide)).
     #[inline(always)]
-    pub(crate) fn decide_lane(&self, v: &Coords4, edges: &Edges4, lane: usize) -> Option<(f32, f32, f32)> {
+    pub(crate) fn decide_lane<const ANY_HIT: bool>(
+        &self,
+        v: &Coords4,
+        edges: &Edges4,
+        lane: usize,
+    ) -> Option<(f32, f32, f32)> {
         let vertex = |j: usize| Vec3::new(v[j][0][lane], v[j][1][lane], v[j][2][lane]);
-        self.decide(
+        self.decide::<ANY_HIT>(
             [vertex(0), vertex(1), vertex(2)],
             edges.depth.map(|d| d[lane]),
             edges.sheared.map(|s| s[lane]),
@@ -98,13 +104,13 @@ mod tests {
         }
     }
 
-    fn four_lanes(w: &WatertightRay, v: &Coords4) -> [Option<(u32, u32, u32)>; 4] {
+    fn four_lanes<const ANY_HIT: bool>(w: &WatertightRay, v: &Coords4) -> [Option<(u32, u32, u32)>; 4] {
         let (mask, edges) = w.edges4(v);
         core::array::from_fn(|lane| {
             if mask & (1 << lane) == 0 {
                 return None;
             }
-            w.decide_lane(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
+            w.decide_lane::<ANY_HIT>(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
         })
     }
 
@@ -137,13 +143,18 @@ mod tests {
             let target = target.lerp(tris[0][2], if rng.next_u32().is_multiple_of(2) { 0.0 } else { rng.next_f32() });
             let o = Vec3::new(coord(&mut rng), coord(&mut rng), coord(&mut rng)) * scale;
             let t_min = if rng.next_u32().is_multiple_of(2) { 0.0 } else { rng.next_f32() * 1e-3 };
-            let Some(w) = WatertightRay::new(&Ray::with_interval(o, target - o, t_min, f32::INFINITY)) else {
+            // The target is at t = 1: a finite t_max sometimes cuts the hits off,
+            // near them, for the occlusion query's interval shortcut.
+            let t_max = if rng.next_u32().is_multiple_of(2) { f32::INFINITY } else { 0.5 + rng.next_f32() };
+            let Some(w) = WatertightRay::new(&Ray::with_interval(o, target - o, t_min, t_max)) else {
                 continue;
             };
-            let got = four_lanes(&w, &v);
+            let got = four_lanes::<false>(&w, &v);
+            let any = four_lanes::<true>(&w, &v);
             for (lane, t) in tris.iter().enumerate() {
                 let want = w.intersect(t[0], t[1], t[2]).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()));
                 assert_eq!(got[lane], want, "lane {lane}: {t:?} {w:?}");
+                assert_eq!(any[lane].is_some(), want.is_some(), "any hit, lane {lane}: {t:?} {w:?}");
                 hits += usize::from(want.is_some());
             }
             masked += w.edges4(&v).0.count_zeros() as usize - 28;

@@ -244,7 +244,7 @@ fn live_lanes(left: u32) -> u32 {
 /// `found(w, prim, (t, u, v))` is told of each hit and says whether to stop;
 /// the answer is whether it did. The one walk of [`test_leaf`] and [`any_hit`].
 #[inline(always)]
-fn leaf_hits(
+fn leaf_hits<const ANY_HIT: bool>(
     blocks: &[Tri4],
     first: u32,
     count: u32,
@@ -261,7 +261,7 @@ fn leaf_hits(
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            if let Some(hit) = w.decide_lane(&block.v, &edges, lane)
+            if let Some(hit) = w.decide_lane::<ANY_HIT>(&block.v, &edges, lane)
                 && found(w, block.prim[lane], hit)
             {
                 return true;
@@ -274,7 +274,7 @@ fn leaf_hits(
 /// The closest hit of a leaf's triangles, `w.t_max` lowered to it.
 #[inline(always)]
 fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
-    leaf_hits(blocks, first, count, w, |w, prim, (t, u, v)| {
+    leaf_hits::<false>(blocks, first, count, w, |w, prim, (t, u, v)| {
         w.t_max = t;
         *best = Some(RawHit { t, u, v, prim });
         false
@@ -521,7 +521,7 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
 /// for the walk it shares with [`test_leaf`]).
 #[inline(always)]
 fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay) -> bool {
-    leaf_hits(blocks, first, count, w, |_, _, _| true)
+    leaf_hits::<true>(blocks, first, count, w, |_, _, _| true)
 }
 
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
