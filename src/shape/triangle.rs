@@ -77,17 +77,18 @@ impl WatertightRay {
         }
         let d = ray.dir;
         let a = d.abs();
-        // kz: the dimension where the direction is largest; kx, ky the next two
-        // cyclically, swapped to keep the winding when the ray goes towards −z.
-        // Written out per kz: indexing a Vec3 by a run-time axis is a `match`.
-        let (kx, ky, kz, dx, dy, dz) = if a.x > a.y && a.x > a.z {
-            (1, 2, 0, d.y, d.z, d.x)
-        } else if a.y > a.z {
-            (2, 0, 1, d.z, d.x, d.y)
-        } else {
-            (0, 1, 2, d.x, d.y, d.z)
-        };
-        let (kx, dx, dy) = if dz < 0.0 { (ky, dy, dx) } else { (kx, dx, dy) };
+        // kz: the dimension where the direction is largest (x, else y, else z on
+        // ties); kx, ky the next two cyclically, swapped to keep the winding when
+        // the ray goes towards −z. As index arithmetic on an array, not branches:
+        // for bounce rays both choices are coin tosses, one or two mispredicted
+        // branches per ray.
+        let x_big = (a.x > a.y) & (a.x > a.z);
+        let kz = usize::from(!x_big) * (1 + usize::from(!(a.y > a.z)));
+        let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        let d3 = d.to_array();
+        let dz = d3[kz];
+        let (kx, ky) = if dz < 0.0 { (ky, kx) } else { (kx, ky) };
+        let (dx, dy) = (d3[kx], d3[ky]);
         let sz = 1.0 / dz;
         Some(WatertightRay {
             origin: ray.origin,
@@ -164,12 +165,23 @@ impl WatertightRay {
         let e0 = cx * by - cy * bx; // opposite v0
         let e1 = ax * cy - ay * cx; // opposite v1
         let e2 = bx * ay - by * ax; // opposite v2
+        // Bitwise, not short-circuit: one branch instead of up to six, whose
+        // outcomes change from triangle to triangle (mispredicted branches per
+        // bounce ray on `suzanne` 21.5 → 18.1 in callgrind's model; 3–14% more
+        // rays per second though it executes 4% more instructions). Rounding is
+        // monotone, so strictly mixed f32 signs are mixed in f64 too: this comes
+        // before `decide`'s f64 recomputation of tiny edge functions, as in the
+        // four-lane test (`edges4`).
+        if ((e0 < 0.0) | (e1 < 0.0) | (e2 < 0.0)) & ((e0 > 0.0) | (e1 > 0.0) | (e2 > 0.0)) {
+            return None;
+        }
         self.decide::<false>([v0, v1, v2], [a[kz], b[kz], c[kz]], [ax, ay, bx, by, cx, cy], [e0, e1, e2])
     }
 
     /// The rest of [`WatertightRay::intersect_axes`] from its f32 values: the
     /// vertices `v`, their depths (vᵢ − o)_kz, the sheared (x, y) of each and
-    /// the edge functions `e` opposite each. Shared with the four-lane test
+    /// the edge functions `e` opposite each, whose signs the caller found not
+    /// strictly mixed. Shared with the four-lane test
     /// ([`super::triangle4`]), which forms these values lane by lane the same way.
     ///
     /// `ANY_HIT`: only whether there is a hit is asked (the occlusion query).
@@ -206,13 +218,9 @@ impl WatertightRay {
             (e0, e1, e2) = ((f0 * scale) as f32, (f1 * scale) as f32, (f2 * scale) as f32);
             rescaled = true;
         }
-        // Bitwise, not short-circuit: one branch instead of up to six, whose
-        // outcomes change from triangle to triangle (mispredicted branches per
-        // bounce ray on `suzanne` 21.5 → 18.1 in callgrind's model; 3–14% more
-        // rays per second though it executes 4% more instructions).
-        if ((e0 < 0.0) | (e1 < 0.0) | (e2 < 0.0)) & ((e0 > 0.0) | (e1 > 0.0) | (e2 > 0.0)) {
-            return None;
-        }
+        // The signs are not strictly mixed here: the callers refused those, and
+        // f64 signs that are not mixed stay so (or 0) scaled and rounded to f32.
+        debug_assert!(!(((e0 < 0.0) | (e1 < 0.0) | (e2 < 0.0)) & ((e0 > 0.0) | (e1 > 0.0) | (e2 > 0.0))));
         let det = e0 + e1 + e2;
         // An overflowed det (coordinates near 1e19 and beyond) has no usable
         // reciprocal: a miss rather than a hit at a meaningless t.
