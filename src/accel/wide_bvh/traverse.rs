@@ -34,8 +34,9 @@ struct Slab4 {
     /// reciprocal, so only the slab ends on the far side of 0 are kept (see
     /// [`SlabRay`]).
     tiny: [bool; 3],
-    /// Any axis parallel or tiny: the traversal's `SPECIAL` copy, which tests
-    /// for them (the common copy has no per-axis branches).
+    /// Any axis parallel or tiny, or t_min < 0: the traversal's `SPECIAL` copy,
+    /// which tests for them (the common copy has no per-axis branches, and pads
+    /// every far distance by `FAR_PAD`; see [`Slab4::test4`]).
     special: bool,
 }
 
@@ -72,7 +73,7 @@ impl Slab4 {
             t_min: Vec4::splat(ray.t_min),
             parallel: bits(zero),
             tiny: bits(small & !zero),
-            special: small & 0b111 != 0,
+            special: small & 0b111 != 0 || !(ray.t_min >= 0.0),
         }
     }
 
@@ -115,7 +116,14 @@ impl Slab4 {
             tf = tf.min(b);
         }
         // Negative far distances (t_min < 0) are padded toward +∞ (see `SlabRay`).
-        let pad = Vec4::select(tf.cmplt(Vec4::ZERO), Vec4::splat(crate::aabb::FAR_PAD_NEG), Vec4::splat(FAR_PAD));
+        // Where t_min ≥ 0 (the common copy), a lane with tf < 0 is refused
+        // whichever factor pads it (near 1, neither rounds tf to 0; tn ≥ 0):
+        // the same mask without the select.
+        let pad = if SPECIAL {
+            Vec4::select(tf.cmplt(Vec4::ZERO), Vec4::splat(crate::aabb::FAR_PAD_NEG), Vec4::splat(FAR_PAD))
+        } else {
+            Vec4::splat(FAR_PAD)
+        };
         let tf = (tf * pad).min(Vec4::splat(t_max));
         (tn, tn.cmple(tf).bitmask() & inside)
     }
@@ -206,8 +214,12 @@ mod avx {
                 tn = _mm256_max_ps(tn, a);
                 tf = _mm256_min_ps(tf, b);
             }
-            let neg = _mm256_cmp_ps::<_CMP_LT_OQ>(tf, _mm256_setzero_ps());
-            let pad = _mm256_blendv_ps(_mm256_set1_ps(FAR_PAD), _mm256_set1_ps(crate::aabb::FAR_PAD_NEG), neg);
+            let pad = if SPECIAL {
+                let neg = _mm256_cmp_ps::<_CMP_LT_OQ>(tf, _mm256_setzero_ps());
+                _mm256_blendv_ps(_mm256_set1_ps(FAR_PAD), _mm256_set1_ps(crate::aabb::FAR_PAD_NEG), neg)
+            } else {
+                _mm256_set1_ps(FAR_PAD)
+            };
             let tf = _mm256_min_ps(_mm256_mul_ps(tf, pad), _mm256_set1_ps(t_max));
             let hit = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, tf)) as u32 & inside;
             // SAFETY: as above.
@@ -647,6 +659,45 @@ mod tests {
             entered += want.1.count_ones();
         }
         assert!(entered > 20_000, "the cases must enter boxes: {entered}");
+    }
+
+    /// For rays with t_min ≥ 0 and no parallel or tiny axis, the common copy of
+    /// the box test (no select of the far padding) gives the `SPECIAL` copy's
+    /// mask and distances: on boxes behind the origin, beside it and around it.
+    #[test]
+    fn the_common_box_test_is_the_special_one() {
+        let mut rng = Rng(10);
+        let (mut entered, mut behind) = (0, 0);
+        for _ in 0..200_000 {
+            let node = random_node(&mut rng);
+            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
+            let d = Vec3::new(rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
+            let t_min = [0.0, -0.0, 1e-4, 1e-40][(rng.next() % 4) as usize];
+            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
+            let ray = Ray::with_interval(o, d, t_min, t_max);
+            let slab = Slab4::new(&ray);
+            if !ray.is_valid() || slab.special {
+                continue;
+            }
+            let (want, got) = (Sse::<true>(&slab).test(&node, t_max), Sse::<false>(&slab).test(&node, t_max));
+            assert_eq!(want.1, got.1, "mask: {ray:?} {node:?}");
+            for lane in 0..8 {
+                if want.1 & (1 << lane) != 0 {
+                    assert_eq!(want.0[lane].to_bits(), got.0[lane].to_bits(), "lane {lane}: {ray:?} {node:?}");
+                }
+                // A box wholly behind the origin: its far distance is negative.
+                let far = |axis: usize| {
+                    let (lo, hi) = (node.bounds[2 * axis][lane], node.bounds[2 * axis + 1][lane]);
+                    ((lo - o[axis]) / d[axis]).max((hi - o[axis]) / d[axis])
+                };
+                behind += usize::from(far(0).min(far(1)).min(far(2)) < 0.0);
+            }
+            entered += want.1.count_ones();
+        }
+        assert!(
+            entered > 20_000 && behind > 100_000,
+            "the cases must enter boxes and pass behind them: {entered}, {behind}"
+        );
     }
 
     /// The 8-wide tree answers the same with the AVX and the SSE box test.
