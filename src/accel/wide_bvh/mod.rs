@@ -96,16 +96,17 @@ pub struct WideBvh {
     stats: AccelStats,
 }
 
-/// Whether this CPU has AVX: detected at run time with `std`, else whether the
-/// build targets it.
+/// Whether this CPU has AVX and POPCNT (the AVX traversal's features; every
+/// AVX CPU has POPCNT): detected at run time with `std`, else whether the build
+/// targets them.
 pub(crate) fn has_avx() -> bool {
     #[cfg(all(target_arch = "x86_64", feature = "std"))]
     {
-        std::is_x86_feature_detected!("avx")
+        std::is_x86_feature_detected!("avx") && std::is_x86_feature_detected!("popcnt")
     }
     #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
     {
-        cfg!(target_feature = "avx")
+        cfg!(all(target_feature = "avx", target_feature = "popcnt"))
     }
 }
 

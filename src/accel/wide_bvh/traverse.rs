@@ -328,7 +328,7 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
         && bvh.root_leaf.is_none()
         && let Nodes::W8(nodes) = &bvh.nodes
     {
-        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+        // SAFETY: `bvh.avx` is set only where the CPU has AVX and POPCNT (`super::has_avx`).
         return unsafe { intersect_avx(nodes, &bvh.blocks, ray) };
     }
     if let Some((first, count)) = bvh.root_leaf {
@@ -352,9 +352,12 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
 
 /// [`intersect`] over 8-wide nodes with the AVX box test, the per-ray setup
 /// included: compiled for AVX as a whole, it takes a third of the instructions
-/// it took in the SSE caller (measured on rays that miss at the root).
+/// it took in the SSE caller (measured on rays that miss at the root). With
+/// POPCNT too (every AVX CPU has it): the child ranks' `count_ones` is one
+/// instruction, not baseline x86-64's bit-twiddling sequence (measured: 7% of
+/// `thin_triangles`' bounce-ray instructions).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,popcnt")]
 fn intersect_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> Option<RawHit> {
     if nodes.is_empty() {
         return None;
@@ -370,7 +373,7 @@ fn intersect_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> Option<RawHit
 /// [`occluded`] over 8-wide nodes with the AVX box test, the per-ray setup
 /// included (see [`intersect_avx`]).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,popcnt")]
 fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
     if nodes.is_empty() {
         return false;
@@ -509,7 +512,7 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
         && bvh.root_leaf.is_none()
         && let Nodes::W8(nodes) = &bvh.nodes
     {
-        // SAFETY: `bvh.avx` is set only where the CPU has AVX (`super::has_avx`).
+        // SAFETY: `bvh.avx` is set only where the CPU has AVX and POPCNT (`super::has_avx`).
         return unsafe { occluded_avx(nodes, &bvh.blocks, ray) };
     }
     if let Some((first, count)) = bvh.root_leaf {
