@@ -24,6 +24,8 @@ mod sphere;
 mod torus;
 mod triangle;
 mod triangle4;
+#[cfg(target_arch = "x86_64")]
+mod triangle8;
 
 pub use cone::Cone;
 pub use convex_polygon::{ConvexPolygon, PolygonError};

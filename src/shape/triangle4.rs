@@ -18,15 +18,19 @@ use glam::{Vec3, Vec4};
 /// Four triangles by coordinate: `v[vertex][axis][lane]`.
 pub(crate) type Coords4 = [[[f32; 4]; 3]; 3];
 
-/// The f32 values of the watertight test for four triangles, by lane.
-pub(crate) struct Edges4 {
+/// The f32 values of the watertight test for `N` triangles (four, or eight:
+/// two blocks in AVX lanes, see `triangle8.rs`), by lane.
+pub(crate) struct Edges<const N: usize> {
     /// Sheared x, y of the vertices: ax, ay, bx, by, cx, cy.
-    sheared: [[f32; 4]; 6],
+    pub(super) sheared: [[f32; N]; 6],
     /// The vertices' depths (vᵢ − o)_kz.
-    depth: [[f32; 4]; 3],
+    pub(super) depth: [[f32; N]; 3],
     /// Edge functions opposite each vertex.
-    e: [[f32; 4]; 3],
+    pub(super) e: [[f32; N]; 3],
 }
+
+/// [`Edges`] of one block.
+pub(crate) type Edges4 = Edges<4>;
 
 impl WatertightRay {
     /// The edge functions of the four triangles `v`, and the mask of the lanes
@@ -64,16 +68,18 @@ impl WatertightRay {
         (mask, edges)
     }
 
-    /// The scalar test's answer for `lane` of [`edges4`](Self::edges4)
-    /// (`ANY_HIT`: see [`decide`](Self::decide)).
+    /// The scalar test's answer for `lane` of [`edges4`](Self::edges4) (or of
+    /// `edges8`, `v` then the block of that lane, lane `lane % 4` in it;
+    /// `ANY_HIT`: see [`decide`](Self::decide)).
     #[inline(always)]
-    pub(crate) fn decide_lane<const ANY_HIT: bool>(
+    pub(crate) fn decide_lane<const ANY_HIT: bool, const N: usize>(
         &self,
         v: &Coords4,
-        edges: &Edges4,
+        edges: &Edges<N>,
         lane: usize,
     ) -> Option<(f32, f32, f32)> {
-        let vertex = |j: usize| Vec3::new(v[j][0][lane], v[j][1][lane], v[j][2][lane]);
+        let vl = lane % 4;
+        let vertex = |j: usize| Vec3::new(v[j][0][vl], v[j][1][vl], v[j][2][vl]);
         self.decide::<ANY_HIT>(
             [vertex(0), vertex(1), vertex(2)],
             edges.depth.map(|d| d[lane]),
@@ -110,7 +116,7 @@ mod tests {
             if mask & (1 << lane) == 0 {
                 return None;
             }
-            w.decide_lane::<ANY_HIT>(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
+            w.decide_lane::<ANY_HIT, 4>(v, &edges, lane).map(|(t, u, v)| (t.to_bits(), u.to_bits(), v.to_bits()))
         })
     }
 

@@ -84,7 +84,8 @@ const EMPTY_BIN: Bin = Bin { bounds: Box3::EMPTY, count: 0 };
 type Bins = [[Bin; MAX_BINS]; 3];
 
 pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
-    let (nodes, refs) = build_binary_refs(info.bounded.iter().map(|&i| (info.bounds[i as usize], i)), cfg, 1);
+    let (nodes, refs) =
+        build_binary_refs(info.bounded.iter().map(|&i| (info.bounds[i as usize], i)), cfg, LeafCost::blocks(1));
     Bvh::from_parts(nodes, refs, info.unbounded.clone())
 }
 
@@ -92,13 +93,12 @@ pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
 /// the primitive numbers in leaf order. Several references may name the same
 /// primitive, with boxes that together cover it (pre-split triangles).
 ///
-/// A leaf tests its primitives in blocks of `block` (a power of two: 1, or 4 for the SIMD
-/// leaves of the wide BVH), so a leaf of n costs ⌈n / block⌉ tests in the SAH
-/// (Embree's `sahBlockSize`): a split that leaves a block half empty gains less.
+/// A leaf tests its primitives in blocks ([`LeafCost`]): a split that leaves a
+/// block half empty gains less.
 pub(crate) fn build_binary_refs(
     refs: impl Iterator<Item = (Aabb, u32)>,
     cfg: &BvhConfig,
-    block: u32,
+    leaf: LeafCost,
 ) -> (Vec<Node>, Vec<u32>) {
     let mut prims: Vec<PrimRef> = refs.map(|(b, id)| PrimRef { min: b.min.into(), max: b.max.into(), id }).collect();
     let mut nodes = Vec::with_capacity(2 * prims.len() / cfg.max_leaf.max(1) + 1);
@@ -111,9 +111,7 @@ pub(crate) fn build_binary_refs(
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
         let mut bins = alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]);
-        debug_assert!(block.is_power_of_two());
-        let block_shift = block.max(1).trailing_zeros();
-        let mut b = Builder { cfg, max_depth, block_shift, nodes: &mut nodes, bins: &mut bins };
+        let mut b = Builder { cfg, max_depth, leaf, nodes: &mut nodes, bins: &mut bins };
         b.node(&mut prims, 0, 0, bounds, centers);
     }
     nodes.shrink_to_fit();
@@ -123,8 +121,8 @@ pub(crate) fn build_binary_refs(
 struct Builder<'a> {
     cfg: &'a BvhConfig,
     max_depth: usize,
-    /// log₂ of the primitives tested as one (see [`build_binary_refs`]).
-    block_shift: u32,
+    /// The SAH cost of a leaf's tests.
+    leaf: LeafCost,
     nodes: &'a mut Vec<Node>,
     bins: &'a mut Bins,
 }
@@ -161,12 +159,12 @@ impl Builder<'_> {
         }
         let split = match self.cfg.builder {
             SahBuilder::Binned(bins) => {
-                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.block_shift, self.bins)
+                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.leaf, self.bins)
             }
-            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.block_shift),
+            SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.leaf),
         };
         let split = match split {
-            Some(s) if n > self.cfg.max_leaf || s.cost < blocks(n as u32, self.block_shift) => s,
+            Some(s) if n > self.cfg.max_leaf || s.cost < self.leaf.of(n as u32) => s,
             None if n > self.cfg.max_leaf => median_split(prims),
             _ => return, // stays a leaf
         };
@@ -242,11 +240,41 @@ fn bins_of(c: Vec3A, lo: Vec3A, scale: Vec3A, top: Vec3A) -> [usize; 3] {
     }
 }
 
-/// ⌈n / block⌉ for a power-of-two `block` = 1 << `shift` (two integer
-/// divisions per bin boundary cost more than the rest of the SAH sweep).
-#[inline(always)]
-fn blocks(n: u32, shift: u32) -> f32 {
-    ((n + (1 << shift) - 1) >> shift) as f32
+/// The SAH cost of a leaf's primitive tests, in tests of one block: the
+/// primitives are tested in blocks of a power of two (1; 4 for the SIMD leaves
+/// of the wide BVH), so a leaf of n costs ⌈n / block⌉ (Embree's
+/// `sahBlockSize`). Where blocks are tested two at a time (two blocks of four
+/// in eight AVX lanes), the second of a pair costs `pair` (0..1) of a block.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LeafCost {
+    /// log₂ of the block size.
+    shift: u32,
+    pair: f32,
+}
+
+impl LeafCost {
+    /// Blocks of `block` (a power of two), tested one at a time.
+    pub(crate) fn blocks(block: u32) -> LeafCost {
+        LeafCost::pairs(block, 1.0)
+    }
+
+    /// Blocks of `block` (a power of two), tested two at a time, the second of a
+    /// pair at `pair` of the first's cost.
+    pub(crate) fn pairs(block: u32, pair: f32) -> LeafCost {
+        debug_assert!(block.is_power_of_two());
+        LeafCost { shift: block.max(1).trailing_zeros(), pair }
+    }
+
+    /// The cost of a leaf of `n`: ⌈n / block⌉ blocks of which ⌈n / 2·block⌉
+    /// lead a pair (shifts, not divisions: two integer divisions per bin
+    /// boundary cost more than the rest of the SAH sweep). With `pair` = 1 this
+    /// is exactly ⌈n / block⌉ (small integers are exact in f32).
+    #[inline(always)]
+    fn of(self, n: u32) -> f32 {
+        let blocks = (n + (1 << self.shift) - 1) >> self.shift;
+        let pairs = (blocks + 1) >> 1;
+        pairs as f32 + self.pair * (blocks - pairs) as f32
+    }
 }
 
 /// Wald 2007: centroids in `bins` equal bins per axis, all three axes in one pass;
@@ -257,7 +285,7 @@ fn binned_split(
     centers: &Box3,
     bins: usize,
     cfg: &BvhConfig,
-    block_shift: u32,
+    leaf: LeafCost,
     bin: &mut Bins,
 ) -> Option<Split> {
     let (lo, scale) = bin_params(centers, bins);
@@ -297,7 +325,7 @@ fn binned_split(
             acc = acc.union(bins_a[k].bounds);
             cnt += bins_a[k].count;
             right_area[k] = acc.half_area();
-            right_blocks[k] = blocks(cnt, block_shift);
+            right_blocks[k] = leaf.of(cnt);
         }
         let mut acc = Box3::EMPTY;
         let mut cnt = 0;
@@ -307,7 +335,7 @@ fn binned_split(
             if cnt == 0 || right_blocks[k] == 0.0 {
                 continue;
             }
-            let weighted = acc.half_area() * blocks(cnt, block_shift) + right_area[k] * right_blocks[k];
+            let weighted = acc.half_area() * leaf.of(cnt) + right_area[k] * right_blocks[k];
             if best.is_none_or(|b| weighted < b.0) {
                 best = Some((weighted, axis, k));
             }
@@ -323,7 +351,7 @@ fn binned_split(
 }
 
 /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
-fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block_shift: u32) -> Option<Split> {
+fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, leaf: LeafCost) -> Option<Split> {
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let n = prims.len();
     let mut right_area = alloc::vec![0.0f32; n];
@@ -346,7 +374,7 @@ fn sweep_split(prims: &mut [PrimRef], bounds: &Box3, cfg: &BvhConfig, block_shif
             if c(k - 1) == c(k) {
                 continue;
             }
-            let (l, r) = (blocks(k as u32, block_shift), blocks((n - k) as u32, block_shift));
+            let (l, r) = (leaf.of(k as u32), leaf.of((n - k) as u32));
             let cost = cfg.traversal_cost + (acc.half_area() * l + right_area[k] * r) / parent;
             if best.as_ref().is_none_or(|s| cost < s.cost) {
                 best = Some(Split { axis, at: k, cost, children: None, median: false });

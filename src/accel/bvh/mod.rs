@@ -6,7 +6,7 @@
 mod build;
 mod traverse;
 
-pub(crate) use build::build_binary_refs;
+pub(crate) use build::{LeafCost, build_binary_refs};
 
 use super::prim_info::PrimInfo;
 use super::stats::timed;
@@ -29,7 +29,9 @@ pub enum SahBuilder {
 pub struct BvhConfig {
     /// The split search.
     pub builder: SahBuilder,
-    /// A node with at most this many primitives may become a leaf.
+    /// A node with at most this many primitives may become a leaf (twice this
+    /// in the 8-wide [`WideBvh`](crate::accel::WideBvh) on CPUs with AVX, which
+    /// tests two blocks of four triangles at once).
     pub max_leaf: usize,
     /// Cost of visiting a node, relative to one primitive test (SAH's C_t).
     /// The wide BVH builds its binary tree with [`WIDE_NODE_SHARE`] of it,

@@ -14,7 +14,15 @@ mod collapse;
 mod presplit;
 mod traverse;
 
-use super::bvh::{BvhConfig, WIDE_NODE_SHARE, build_binary_refs};
+use super::bvh::{BvhConfig, LeafCost, WIDE_NODE_SHARE, build_binary_refs};
+
+/// The SAH cost of the second block of a leaf's pair, tested with the first in
+/// eight AVX lanes (`shape/triangle8.rs`), relative to a block alone. Measured
+/// (callgrind, docs/accel.md): 0 (pairs cost one block) takes `thin_triangles`
+/// 11% fewer instructions but `cornell_box` shadow rays 65% more (its walls
+/// kept in leaves of eight); 0.25 keeps most of the first (13%, bounce rays
+/// +24% in wall time) for +8% of the second; 0.5 and 0.75 lose the first.
+const PAIRED_BLOCK_COST: f32 = 0.25;
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};
@@ -120,8 +128,16 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
             Some(mesh) => {
                 let info = PrimInfo::new(mesh);
                 let refs = presplit::presplit(mesh, &info.bounded, &info.bounds, config.split_budget);
-                let binary_config = BvhConfig { traversal_cost: config.traversal_cost * WIDE_NODE_SHARE, ..*config };
-                let (binary, order) = build_binary_refs(refs.into_iter(), &binary_config, 4);
+                // With AVX, an 8-wide tree's leaves hold up to two blocks, tested
+                // at once in eight lanes.
+                let eight = config.width == 8 && has_avx();
+                let binary_config = BvhConfig {
+                    traversal_cost: config.traversal_cost * WIDE_NODE_SHARE,
+                    max_leaf: if eight { 2 * config.max_leaf } else { config.max_leaf },
+                    ..*config
+                };
+                let leaf = if eight { LeafCost::pairs(4, PAIRED_BLOCK_COST) } else { LeafCost::blocks(4) };
+                let (binary, order) = build_binary_refs(refs.into_iter(), &binary_config, leaf);
                 collapse::collapse(mesh, &binary, &order, config.width)
             }
             None => WideBvh {

@@ -255,8 +255,11 @@ fn live_lanes(left: u32) -> u32 {
 /// as the scalar test would one by one, with the ray as `found` leaves it.
 /// `found(w, prim, (t, u, v))` is told of each hit and says whether to stop;
 /// the answer is whether it did. The one walk of [`test_leaf`] and [`any_hit`].
+/// `EIGHT`: two blocks at a time in eight AVX lanes (`edges8`), decided in the
+/// same lane order; set only by the AVX traversal ([`intersect_avx`],
+/// [`occluded_avx`]), so only where the CPU has AVX.
 #[inline(always)]
-fn leaf_hits<const ANY_HIT: bool>(
+fn leaf_hits<const ANY_HIT: bool, const EIGHT: bool>(
     blocks: &[Tri4],
     first: u32,
     count: u32,
@@ -264,7 +267,31 @@ fn leaf_hits<const ANY_HIT: bool>(
     mut found: impl FnMut(&mut WatertightRay, u32, (f32, f32, f32)) -> bool,
 ) -> bool {
     let mut left = count;
-    for block in leaf_blocks(blocks, first, count) {
+    let mut bl = leaf_blocks(blocks, first, count);
+    #[cfg(target_arch = "x86_64")]
+    if EIGHT {
+        while let [lo, hi, rest @ ..] = bl {
+            let live = 0xffu32 >> (8 - left.min(8));
+            left = left.saturating_sub(8);
+            bl = rest;
+            counters::prim_tests(live.count_ones());
+            // SAFETY: EIGHT is set only by the AVX traversal (`intersect_avx`,
+            // `occluded_avx`), called only where the CPU has AVX.
+            let (mask, edges) = unsafe { w.edges8(&lo.v, &hi.v) };
+            let mut mask = mask & live;
+            while mask != 0 {
+                let lane = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let block = if lane < 4 { lo } else { hi };
+                if let Some(hit) = w.decide_lane::<ANY_HIT, 8>(&block.v, &edges, lane)
+                    && found(w, block.prim[lane % 4], hit)
+                {
+                    return true;
+                }
+            }
+        }
+    }
+    for block in bl {
         let live = live_lanes(left);
         left = left.saturating_sub(4);
         counters::prim_tests(live.count_ones());
@@ -273,7 +300,7 @@ fn leaf_hits<const ANY_HIT: bool>(
         while mask != 0 {
             let lane = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            if let Some(hit) = w.decide_lane::<ANY_HIT>(&block.v, &edges, lane)
+            if let Some(hit) = w.decide_lane::<ANY_HIT, 4>(&block.v, &edges, lane)
                 && found(w, block.prim[lane], hit)
             {
                 return true;
@@ -285,8 +312,14 @@ fn leaf_hits<const ANY_HIT: bool>(
 
 /// The closest hit of a leaf's triangles, `w.t_max` lowered to it.
 #[inline(always)]
-fn test_leaf(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay, best: &mut Option<RawHit>) {
-    leaf_hits::<false>(blocks, first, count, w, |w, prim, (t, u, v)| {
+fn test_leaf<const EIGHT: bool>(
+    blocks: &[Tri4],
+    first: u32,
+    count: u32,
+    w: &mut WatertightRay,
+    best: &mut Option<RawHit>,
+) {
+    leaf_hits::<false, EIGHT>(blocks, first, count, w, |w, prim, (t, u, v)| {
         w.t_max = t;
         *best = Some(RawHit { t, u, v, prim });
         false
@@ -334,7 +367,7 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
     if let Some((first, count)) = bvh.root_leaf {
         let mut w = WatertightRay::new(ray)?;
         let mut best = None;
-        test_leaf(&bvh.blocks, first, count, &mut w, &mut best);
+        test_leaf::<false>(&bvh.blocks, first, count, &mut w, &mut best);
         return best;
     }
     if bvh.nodes.is_empty() {
@@ -343,10 +376,10 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
     let slab = Slab4::new(ray);
     let blocks = &bvh.blocks;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => closest(nodes, blocks, &Sse::<false>(&slab), ray),
-        (Nodes::W4(nodes), true) => closest(nodes, blocks, &Sse::<true>(&slab), ray),
-        (Nodes::W8(nodes), false) => closest(nodes, blocks, &Sse::<false>(&slab), ray),
-        (Nodes::W8(nodes), true) => closest(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W4(nodes), false) => closest::<_, false>(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => closest::<_, false>(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => closest::<_, false>(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => closest::<_, false>(nodes, blocks, &Sse::<true>(&slab), ray),
     }
 }
 
@@ -364,9 +397,9 @@ fn intersect_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> Option<RawHit
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        closest(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
+        closest::<8, true>(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        closest(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
+        closest::<8, true>(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -380,9 +413,9 @@ fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
     }
     let slab = Slab4::new(ray);
     if slab.special {
-        any_below(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
+        any_below::<8, true>(nodes, blocks, &avx::Avx::<true>::new(&slab), ray)
     } else {
-        any_below(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
+        any_below::<8, true>(nodes, blocks, &avx::Avx::<false>::new(&slab), ray)
     }
 }
 
@@ -398,7 +431,12 @@ fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
 /// without its permutation, shear and divisions, and no `Option` is checked per
 /// leaf (that form cost 6–9% on the bunny).
 #[inline(always)]
-fn closest<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl Lanes<W>, ray: &Ray) -> Option<RawHit> {
+fn closest<const W: usize, const EIGHT: bool>(
+    nodes: &[Node<W>],
+    blocks: &[Tri4],
+    lanes: &impl Lanes<W>,
+    ray: &Ray,
+) -> Option<RawHit> {
     let mut stack = Stack::<Entry>::new();
     let mut sp = 0;
     // The subtree being entered: (child, count), count 0 for an inner node.
@@ -426,7 +464,7 @@ fn closest<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl Lane
             }
         } else {
             debug_assert!(count != EMPTY);
-            test_leaf(blocks, child, count, &mut w, &mut best);
+            test_leaf::<EIGHT>(blocks, child, count, &mut w, &mut best);
         }
         let Some(next) = pop(&stack, &mut sp, w.t_max) else { return best };
         (child, count) = next;
@@ -517,7 +555,7 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     }
     if let Some((first, count)) = bvh.root_leaf {
         let Some(mut w) = WatertightRay::new(ray) else { return false };
-        return any_hit(&bvh.blocks, first, count, &mut w);
+        return any_hit::<false>(&bvh.blocks, first, count, &mut w);
     }
     if bvh.nodes.is_empty() {
         return false;
@@ -525,25 +563,30 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
     let slab = Slab4::new(ray);
     let blocks = &bvh.blocks;
     match (&bvh.nodes, slab.special) {
-        (Nodes::W4(nodes), false) => any_below(nodes, blocks, &Sse::<false>(&slab), ray),
-        (Nodes::W4(nodes), true) => any_below(nodes, blocks, &Sse::<true>(&slab), ray),
-        (Nodes::W8(nodes), false) => any_below(nodes, blocks, &Sse::<false>(&slab), ray),
-        (Nodes::W8(nodes), true) => any_below(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W4(nodes), false) => any_below::<_, false>(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W4(nodes), true) => any_below::<_, false>(nodes, blocks, &Sse::<true>(&slab), ray),
+        (Nodes::W8(nodes), false) => any_below::<_, false>(nodes, blocks, &Sse::<false>(&slab), ray),
+        (Nodes::W8(nodes), true) => any_below::<_, false>(nodes, blocks, &Sse::<true>(&slab), ray),
     }
 }
 
 /// Whether any of a leaf's triangles is hit (`w` is not changed: `&mut` only
 /// for the walk it shares with [`test_leaf`]).
 #[inline(always)]
-fn any_hit(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay) -> bool {
-    leaf_hits::<true>(blocks, first, count, w, |_, _, _| true)
+fn any_hit<const EIGHT: bool>(blocks: &[Tri4], first: u32, count: u32, w: &mut WatertightRay) -> bool {
+    leaf_hits::<true, EIGHT>(blocks, first, count, w, |_, _, _| true)
 }
 
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
 /// the first hit ends the query, so ordering would cost without paying). As in
 /// [`closest`], the watertight ray is formed at the first leaf.
 #[inline(always)]
-fn any_below<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl Lanes<W>, ray: &Ray) -> bool {
+fn any_below<const W: usize, const EIGHT: bool>(
+    nodes: &[Node<W>],
+    blocks: &[Tri4],
+    lanes: &impl Lanes<W>,
+    ray: &Ray,
+) -> bool {
     let mut stack = Stack::<u32>::new();
     let mut sp = 0;
     counters::node_visit();
@@ -577,7 +620,7 @@ fn any_below<const W: usize>(nodes: &[Node<W>], blocks: &[Tri4], lanes: &impl La
             if n.count[lane] == 0 {
                 stack.set(sp, n.child[lane]);
                 sp += 1;
-            } else if any_hit(blocks, n.child[lane], n.count[lane], &mut w) {
+            } else if any_hit::<EIGHT>(blocks, n.child[lane], n.count[lane], &mut w) {
                 return true;
             }
         }

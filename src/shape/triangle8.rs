@@ -1,0 +1,133 @@
+//! Eight triangles against one watertight ray at once: [`edges4`]'s
+//! translation, shear and edge functions on two blocks of four in the eight
+//! AVX lanes, operation for operation, so each lane's values are the four-lane
+//! test's (and so the scalar test's) bit for bit. A leaf of five to eight
+//! triangles is then one pass, as a leaf of four is with SSE.
+//!
+//! [`edges4`]: WatertightRay::edges4
+
+use super::WatertightRay;
+use super::triangle4::{Coords4, Edges};
+use core::arch::x86_64::*;
+
+impl WatertightRay {
+    /// The edge functions of the triangles of the blocks `lo` (lanes 0–3) and
+    /// `hi` (lanes 4–7), and the mask of the lanes the scalar test would not
+    /// reject by their signs, as [`edges4`](Self::edges4) forms them.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    pub(crate) fn edges8(&self, lo: &Coords4, hi: &Coords4) -> (u32, Edges<8>) {
+        let ([kx, ky, kz], o, [sx, sy]) = self.shear();
+        let (sx, sy) = (_mm256_set1_ps(sx), _mm256_set1_ps(sy));
+        let row = |b: &[f32; 4]| {
+            // SAFETY: a `[f32; 4]` is 16 readable bytes (an unaligned load).
+            unsafe { _mm_loadu_ps(b.as_ptr()) }
+        };
+        let rel = |j: usize, k: usize, o: f32| {
+            _mm256_sub_ps(_mm256_set_m128(row(&hi[j][k]), row(&lo[j][k])), _mm256_set1_ps(o))
+        };
+        let vertex = |j: usize| {
+            let (x, y, z) = (rel(j, kx, o[0]), rel(j, ky, o[1]), rel(j, kz, o[2]));
+            (_mm256_sub_ps(x, _mm256_mul_ps(sx, z)), _mm256_sub_ps(y, _mm256_mul_ps(sy, z)), z)
+        };
+        let (ax, ay, az) = vertex(0);
+        let (bx, by, bz) = vertex(1);
+        let (cx, cy, cz) = vertex(2);
+        let cross =
+            |p: __m256, q: __m256, r: __m256, s: __m256| _mm256_sub_ps(_mm256_mul_ps(p, q), _mm256_mul_ps(r, s));
+        let e0 = cross(cx, by, cy, bx);
+        let e1 = cross(ax, cy, ay, cx);
+        let e2 = cross(bx, ay, by, ax);
+        let zero = _mm256_setzero_ps();
+        let lt = |e: __m256| _mm256_cmp_ps::<_CMP_LT_OQ>(e, zero);
+        let gt = |e: __m256| _mm256_cmp_ps::<_CMP_GT_OQ>(e, zero);
+        let neg = _mm256_or_ps(_mm256_or_ps(lt(e0), lt(e1)), lt(e2));
+        let pos = _mm256_or_ps(_mm256_or_ps(gt(e0), gt(e1)), gt(e2));
+        let mask = !(_mm256_movemask_ps(_mm256_and_ps(neg, pos)) as u32) & 0xff;
+        // SAFETY: __m256 and [f32; 8] have the same size, and any bits are valid.
+        let lanes = |v: __m256| unsafe { core::mem::transmute::<__m256, [f32; 8]>(v) };
+        let edges = Edges {
+            sheared: [ax, ay, bx, by, cx, cy].map(lanes),
+            depth: [az, bz, cz].map(lanes),
+            e: [e0, e1, e2].map(lanes),
+        };
+        (mask, edges)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::triangle4::Coords4;
+    use crate::Ray;
+    use crate::render::Pcg32;
+    use crate::shape::WatertightRay;
+    use glam::Vec3;
+
+    /// A coordinate: mostly moderate, sometimes 0, tiny, huge or shared.
+    fn coord(rng: &mut Pcg32) -> f32 {
+        let x = rng.next_f32() * 4.0 - 2.0;
+        match rng.next_u32() % 12 {
+            0 => 0.0,
+            1 => x * 1e-38,
+            2 => x * 1e30,
+            3 => 1.0,
+            _ => x,
+        }
+    }
+
+    /// The eight-lane test of two blocks gives, lane for lane, the four-lane
+    /// test's mask and values of each block, bit for bit (so the scalar test's
+    /// answers, which `the_four_lane_test_is_the_scalar_test` checks): a block
+    /// swapped into the wrong half, or a lane formed differently, fails.
+    #[test]
+    fn the_eight_lane_test_is_two_four_lane_tests() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut rng = Pcg32::new(8, 3);
+        let mut kept = 0;
+        for _ in 0..50_000 {
+            let p: [Vec3; 5] = core::array::from_fn(|_| Vec3::new(coord(&mut rng), coord(&mut rng), coord(&mut rng)));
+            let block = |rng: &mut Pcg32| -> Coords4 {
+                let mut v = [[[0.0; 4]; 3]; 3];
+                for lane in 0..4 {
+                    for row in &mut v {
+                        let q = p[(rng.next_u32() % 5) as usize];
+                        for k in 0..3 {
+                            row[k][lane] = q[k];
+                        }
+                    }
+                }
+                v
+            };
+            let (lo, hi) = (block(&mut rng), block(&mut rng));
+            let o = Vec3::new(coord(&mut rng), coord(&mut rng), coord(&mut rng));
+            let target = p[0].lerp(p[1], rng.next_f32()).lerp(p[2], rng.next_f32() * 0.5);
+            let Some(w) = WatertightRay::new(&Ray::new(o, target - o)) else { continue };
+            // SAFETY: AVX was detected above.
+            let (mask8, e8) = unsafe { w.edges8(&lo, &hi) };
+            for (half, v) in [lo, hi].iter().enumerate() {
+                let (mask4, e4) = w.edges4(v);
+                assert_eq!((mask8 >> (4 * half)) & 0xf, mask4, "mask of block {half}: {v:?} {w:?}");
+                for lane in 0..4 {
+                    let l8 = 4 * half + lane;
+                    let bits8 = e8
+                        .sheared
+                        .map(|s| s[l8].to_bits())
+                        .into_iter()
+                        .chain(e8.depth.map(|d| d[l8].to_bits()))
+                        .chain(e8.e.map(|e| e[l8].to_bits()));
+                    let bits4 = e4
+                        .sheared
+                        .map(|s| s[lane].to_bits())
+                        .into_iter()
+                        .chain(e4.depth.map(|d| d[lane].to_bits()))
+                        .chain(e4.e.map(|e| e[lane].to_bits()));
+                    assert!(bits8.eq(bits4), "lane {l8}: {v:?} {w:?}");
+                }
+            }
+            kept += mask8.count_ones();
+        }
+        assert!(kept > 20_000, "the cases must keep lanes: {kept}");
+    }
+}
