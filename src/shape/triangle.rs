@@ -77,8 +77,8 @@ impl WatertightRay {
         }
         let d = ray.dir;
         let a = d.abs();
-        // kz: the dimension where the direction is largest (x, else y, else z on
-        // ties); kx, ky the next two cyclically, swapped to keep the winding when
+        // kz: the dimension where the direction is largest (x only where
+        // strictly largest, then y where it exceeds z, else z); kx, ky the next two cyclically, swapped to keep the winding when
         // the ray goes towards −z. As index arithmetic on an array, not branches:
         // for bounce rays both choices are coin tosses, one or two mispredicted
         // branches per ray.

@@ -90,7 +90,7 @@ impl WatertightRay {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::Coords4;
     use crate::Ray;
     use crate::render::Pcg32;
@@ -98,7 +98,7 @@ mod tests {
     use glam::Vec3;
 
     /// A coordinate: mostly moderate, sometimes 0, tiny, huge or a shared value.
-    fn coord(rng: &mut Pcg32) -> f32 {
+    pub(in crate::shape) fn coord(rng: &mut Pcg32) -> f32 {
         let x = rng.next_f32() * 4.0 - 2.0;
         match rng.next_u32() % 16 {
             0 => 0.0,

@@ -57,22 +57,20 @@ impl WatertightRay {
 
 #[cfg(test)]
 mod tests {
-    use super::super::triangle4::Coords4;
+    use super::super::triangle4::tests::coord;
+    use super::super::triangle4::{Coords4, Edges};
     use crate::Ray;
     use crate::render::Pcg32;
     use crate::shape::WatertightRay;
     use glam::Vec3;
 
-    /// A coordinate: mostly moderate, sometimes 0, tiny, huge or shared.
-    fn coord(rng: &mut Pcg32) -> f32 {
-        let x = rng.next_f32() * 4.0 - 2.0;
-        match rng.next_u32() % 12 {
-            0 => 0.0,
-            1 => x * 1e-38,
-            2 => x * 1e30,
-            3 => 1.0,
-            _ => x,
+    /// Every value of `lane`, as bits.
+    fn lane_bits<const N: usize>(e: &Edges<N>, lane: usize) -> [u32; 12] {
+        let mut out = [0; 12];
+        for (o, rows) in out.iter_mut().zip(e.sheared.iter().chain(&e.depth).chain(&e.e)) {
+            *o = rows[lane].to_bits();
         }
+        out
     }
 
     /// The eight-lane test of two blocks gives, lane for lane, the four-lane
@@ -110,20 +108,7 @@ mod tests {
                 let (mask4, e4) = w.edges4(v);
                 assert_eq!((mask8 >> (4 * half)) & 0xf, mask4, "mask of block {half}: {v:?} {w:?}");
                 for lane in 0..4 {
-                    let l8 = 4 * half + lane;
-                    let bits8 = e8
-                        .sheared
-                        .map(|s| s[l8].to_bits())
-                        .into_iter()
-                        .chain(e8.depth.map(|d| d[l8].to_bits()))
-                        .chain(e8.e.map(|e| e[l8].to_bits()));
-                    let bits4 = e4
-                        .sheared
-                        .map(|s| s[lane].to_bits())
-                        .into_iter()
-                        .chain(e4.depth.map(|d| d[lane].to_bits()))
-                        .chain(e4.e.map(|e| e[lane].to_bits()));
-                    assert!(bits8.eq(bits4), "lane {l8}: {v:?} {w:?}");
+                    assert_eq!(lane_bits(&e8, 4 * half + lane), lane_bits(&e4, lane), "lane {lane} of block {half}");
                 }
             }
             kept += mask8.count_ones();

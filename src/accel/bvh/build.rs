@@ -2,7 +2,7 @@
 //!
 //! Cost of a split (MacDonald & Booth 1990), with unit primitive-test cost:
 //! C = C_t + (A_L·N_L + A_R·N_R) / A, against C_leaf = N, N counted in blocks
-//! of primitives tested together (see [`build_binary_refs`]). A node becomes a
+//! of primitives tested together (see [`LeafCost`]). A node becomes a
 //! leaf when it is small enough (≤ `max_leaf`) and no split is cheaper, or at
 //! `max_depth`.
 //! A node whose centroids all coincide (many identical primitives) is halved by
@@ -267,13 +267,15 @@ impl LeafCost {
 
     /// The cost of a leaf of `n`: ⌈n / block⌉ blocks of which ⌈n / 2·block⌉
     /// lead a pair (shifts, not divisions: two integer divisions per bin
-    /// boundary cost more than the rest of the SAH sweep). With `pair` = 1 this
-    /// is exactly ⌈n / block⌉ (small integers are exact in f32).
+    /// boundary cost more than the rest of the SAH sweep). Summed in f64 and
+    /// rounded once, so that with `pair` = 1 it is ⌈n / block⌉ rounded to f32
+    /// for every n (in f32 the two parts' roundings differ from 2²⁵ on: found
+    /// in review).
     #[inline(always)]
     fn of(self, n: u32) -> f32 {
         let blocks = (n + (1 << self.shift) - 1) >> self.shift;
         let pairs = (blocks + 1) >> 1;
-        pairs as f32 + self.pair * (blocks - pairs) as f32
+        (pairs as f64 + self.pair as f64 * (blocks - pairs) as f64) as f32
     }
 }
 

@@ -9,13 +9,16 @@ use crate::accel::bvh::Node as BinaryNode;
 use crate::{Aabb, TriangleMesh};
 use alloc::vec::Vec;
 
-/// The wide tree of `width` 8 (or 4 for any other value) over the binary tree.
-pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32], width: usize) -> WideBvh {
+/// The wide tree of `width` 8 (or 4 for any other value) over the binary tree;
+/// `avx` (only with width 8, where the CPU has AVX and POPCNT,
+/// [`super::has_avx`]): traversed with the AVX box and leaf tests.
+pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32], width: usize, avx: bool) -> WideBvh {
+    debug_assert!(!avx || (width == 8 && super::has_avx()));
     let mut out = WideBvh {
         nodes: Nodes::W4(Vec::new()),
         blocks: Vec::with_capacity(order.len() / 2 + 1),
         root_leaf: None,
-        avx: width == 8 && super::has_avx(),
+        avx,
         stats: AccelStats::default(),
     };
     let name = if width == 8 { "bvh8" } else { "bvh4" };

@@ -15,14 +15,6 @@ mod presplit;
 mod traverse;
 
 use super::bvh::{BvhConfig, LeafCost, WIDE_NODE_SHARE, build_binary_refs};
-
-/// The SAH cost of the second block of a leaf's pair, tested with the first in
-/// eight AVX lanes (`shape/triangle8.rs`), relative to a block alone. Measured
-/// (callgrind, docs/accel.md): 0 (pairs cost one block) takes `thin_triangles`
-/// 11% fewer instructions but `cornell_box` shadow rays 65% more (its walls
-/// kept in leaves of eight); 0.25 keeps most of the first (13%, bounce rays
-/// +24% in wall time) for +8% of the second; 0.5 and 0.75 lose the first.
-const PAIRED_BLOCK_COST: f32 = 0.25;
 use super::prim_info::PrimInfo;
 use super::stats::timed;
 use super::{Accel, AccelStats, Primitives};
@@ -92,6 +84,14 @@ impl Tri4 {
     }
 }
 
+/// The SAH cost of the second block of a leaf's pair, tested with the first in
+/// eight AVX lanes (`shape/triangle8.rs`), relative to a block alone. Measured
+/// against leaves of one block (callgrind, docs/accel.md), `thin_triangles`
+/// bounce rays: 0 (a pair costs one block) −11% instructions, 0.25 −13%,
+/// 0.5 −8%, 0.75 −0.3%; `cornell_box` shadow rays: 0 +65% (its walls kept in
+/// leaves of eight), 0.25 and 0.5 +8%.
+const PAIRED_BLOCK_COST: f32 = 0.25;
+
 /// The wide BVH over a triangle mesh.
 #[derive(Clone, Debug)]
 pub struct WideBvh {
@@ -138,7 +138,7 @@ impl<P: Primitives + ?Sized> Accel<P> for WideBvh {
                 };
                 let leaf = if eight { LeafCost::pairs(4, PAIRED_BLOCK_COST) } else { LeafCost::blocks(4) };
                 let (binary, order) = build_binary_refs(refs.into_iter(), &binary_config, leaf);
-                collapse::collapse(mesh, &binary, &order, config.width)
+                collapse::collapse(mesh, &binary, &order, config.width, eight)
             }
             None => WideBvh {
                 nodes: Nodes::W4(Vec::new()),

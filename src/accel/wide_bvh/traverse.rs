@@ -135,7 +135,8 @@ trait Lanes<const W: usize> {
     fn test(&self, node: &Node<W>, t_max: f32) -> ([f32; W], u32);
 }
 
-/// The SSE test ([`Slab4::test`]), `SPECIAL` for rays with parallel or tiny axes.
+/// The SSE test ([`Slab4::test`]), `SPECIAL` for rays with parallel or tiny
+/// axes or t_min < 0 ([`Slab4::special`]).
 struct Sse<'a, const SPECIAL: bool>(&'a Slab4);
 
 impl<const W: usize, const SPECIAL: bool> Lanes<W> for Sse<'_, SPECIAL> {
@@ -267,6 +268,7 @@ fn leaf_hits<const ANY_HIT: bool, const EIGHT: bool>(
     mut found: impl FnMut(&mut WatertightRay, u32, (f32, f32, f32)) -> bool,
 ) -> bool {
     let mut left = count;
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_mut))]
     let mut bl = leaf_blocks(blocks, first, count);
     #[cfg(target_arch = "x86_64")]
     if EIGHT {
@@ -718,10 +720,13 @@ mod tests {
             let node = random_node(&mut rng);
             let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
             let d = Vec3::new(rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
-            let t_min = [0.0, -0.0, 1e-4, 1e-40][(rng.next() % 4) as usize];
+            let t_min = [0.0, -0.0, 1e-4, 1e-40, -1e-4, -1e-40, f32::NEG_INFINITY][(rng.next() % 7) as usize];
             let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
             let ray = Ray::with_interval(o, d, t_min, t_max);
             let slab = Slab4::new(&ray);
+            // t_min < 0 takes the special copy (its negative far distances are padded
+            // the other way).
+            assert!(t_min >= 0.0 || slab.special, "{ray:?}");
             if !ray.is_valid() || slab.special {
                 continue;
             }
@@ -746,12 +751,17 @@ mod tests {
         );
     }
 
-    /// The 8-wide tree answers the same with the AVX and the SSE box test.
+    /// The 8-wide tree answers the same with the AVX box and leaf tests (leaves
+    /// of up to two blocks tested in eight lanes) and the SSE ones: (prim, t, u,
+    /// v) bit for bit, and the occlusion bit.
     #[test]
     fn avx_and_sse_traversals_agree() {
         let mesh = procedural::icosphere(Vec3::ZERO, 1.0, 3);
         let mut bvh = WideBvh::build(&mesh, &BvhConfig::default());
         assert!(matches!(bvh.nodes, Nodes::W8(_)));
+        if super::super::has_avx() {
+            assert!(bvh.stats.max_leaf > 4, "the AVX tree must have leaves of two blocks");
+        }
         let mut rng = Rng(9);
         let rays: alloc::vec::Vec<Ray> = (0..20_000)
             .map(|_| {
@@ -759,9 +769,13 @@ mod tests {
                 Ray::new(o, Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng)))
             })
             .collect();
-        let answer = |bvh: &WideBvh| -> alloc::vec::Vec<(Option<(u32, u32)>, bool)> {
+        type Answer = (Option<(u32, [u32; 3])>, bool);
+        let answer = |bvh: &WideBvh| -> alloc::vec::Vec<Answer> {
             rays.iter()
-                .map(|r| (bvh.intersect(&mesh, r).map(|h| (h.prim, h.t.to_bits())), bvh.occluded(&mesh, r)))
+                .map(|r| {
+                    let hit = bvh.intersect(&mesh, r).map(|h| (h.prim, [h.t, h.u, h.v].map(f32::to_bits)));
+                    (hit, bvh.occluded(&mesh, r))
+                })
                 .collect()
         };
         let with = answer(&bvh);
