@@ -45,7 +45,7 @@ pub struct BspConfig {
     /// A node with at most this many references becomes a leaf (default 2).
     pub max_leaf: usize,
     /// Depth cap; `None` (default): 8 + 1.3·log₂ N, the k-d tree rule of thumb
-    /// (Havran 2000). Never more than [`MAX_DEPTH`].
+    /// (Havran 2000). Never more than 64 (`MAX_DEPTH`).
     pub max_depth: Option<usize>,
     /// Reference duplication cap: the tree never holds more than this many
     /// references per bounded primitive (default 4). Each node gets a share of the

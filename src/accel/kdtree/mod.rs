@@ -60,7 +60,7 @@ pub struct KdTreeConfig {
     pub leaf_size: usize,
     /// Nodes this deep become leaves. `None` (the default): pbrt's rule
     /// round(8 + 1.3·⌊log₂ N⌋) ([`KdTreeConfig::depth_cap`]). Never more than
-    /// [`MAX_DEPTH`].
+    /// 64 (`MAX_DEPTH`).
     pub max_depth: Option<usize>,
     /// The cap on reference duplication: the leaves hold at most this many
     /// references per bounded primitive. Each node passes its budget to its children
@@ -87,7 +87,7 @@ impl Default for KdTreeConfig {
 
 impl KdTreeConfig {
     /// The depth limit for `n` primitives: `max_depth`, or pbrt's
-    /// round(8 + 1.3·⌊log₂ n⌋), at most [`MAX_DEPTH`].
+    /// round(8 + 1.3·⌊log₂ n⌋), at most 64 (`MAX_DEPTH`).
     pub fn depth_cap(&self, n: usize) -> usize {
         let rule = || {
             let log2 = if n == 0 { 0 } else { n.ilog2() };
