@@ -43,7 +43,7 @@ pub use sphere::Sphere;
 pub use torus::{QuarticSolver, Torus, TorusQuartic};
 pub(crate) use triangle::Axes;
 pub use triangle::{Triangle, WatertightRay};
-pub(crate) use triangle4::Coords4;
+pub(crate) use triangle4::{Coords4, Edges};
 
 pub(crate) mod planar;
 

@@ -78,10 +78,10 @@ impl WatertightRay {
         let d = ray.dir;
         let a = d.abs();
         // kz: the dimension where the direction is largest (x only where
-        // strictly largest, then y where it exceeds z, else z); kx, ky the next two cyclically, swapped to keep the winding when
-        // the ray goes towards −z. As index arithmetic on an array, not branches:
-        // for bounce rays both choices are coin tosses, one or two mispredicted
-        // branches per ray.
+        // strictly largest, then y where it exceeds z, else z); kx, ky the next
+        // two cyclically, swapped to keep the winding when the ray goes towards
+        // −z. As index arithmetic on an array, not branches: for bounce rays both
+        // choices are coin tosses, one or two mispredicted branches per ray.
         let x_big = (a.x > a.y) & (a.x > a.z);
         let kz = usize::from(!x_big) * (1 + usize::from(!(a.y > a.z)));
         let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);

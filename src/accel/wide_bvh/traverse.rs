@@ -7,7 +7,7 @@
 use super::{EMPTY, Node, Nodes, Tri4, WideBvh};
 use crate::accel::counters;
 use crate::numeric::gamma;
-use crate::shape::WatertightRay;
+use crate::shape::{Edges, WatertightRay};
 use crate::{Ray, SlabRay};
 use glam::{Vec3, Vec4};
 
@@ -244,11 +244,35 @@ fn leaf_blocks(blocks: &[Tri4], first: u32, count: u32) -> &[Tri4] {
     &blocks[first as usize..(first + count.div_ceil(4)) as usize]
 }
 
-/// The lanes of a leaf's block that hold triangles, `left` (≥ 1) of the leaf's
-/// triangles being in this block and those after it.
+/// The lanes of a leaf's `N` (4, or 8 for two blocks) next lanes that hold
+/// triangles, `left` (≥ 1) of the leaf's triangles being in them and after.
 #[inline(always)]
-fn live_lanes(left: u32) -> u32 {
-    0b1111 >> (4 - left.min(4))
+fn live_lanes<const N: u32>(left: u32) -> u32 {
+    ((1 << N) - 1) >> (N - left.min(N))
+}
+
+/// The kept lanes of `mask` decided in lane order, `block(lane)` the block of a
+/// lane (its triangle at `lane % 4` there), `found` told of each hit: whether it
+/// said to stop (see [`leaf_hits`]).
+#[inline(always)]
+fn kept_hits<'b, const ANY_HIT: bool, const N: usize>(
+    w: &mut WatertightRay,
+    mut mask: u32,
+    edges: &Edges<N>,
+    block: impl Fn(usize) -> &'b Tri4,
+    found: &mut impl FnMut(&mut WatertightRay, u32, (f32, f32, f32)) -> bool,
+) -> bool {
+    while mask != 0 {
+        let lane = mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        let b = block(lane);
+        if let Some(hit) = w.decide_lane::<ANY_HIT, N>(&b.v, edges, lane)
+            && found(w, b.prim[lane % 4], hit)
+        {
+            return true;
+        }
+    }
+    false
 }
 
 /// The hits among a leaf's triangles, four at a time: the lanes the four-lane
@@ -273,40 +297,25 @@ fn leaf_hits<const ANY_HIT: bool, const EIGHT: bool>(
     #[cfg(target_arch = "x86_64")]
     if EIGHT {
         while let [lo, hi, rest @ ..] = bl {
-            let live = 0xffu32 >> (8 - left.min(8));
+            let live = live_lanes::<8>(left);
             left = left.saturating_sub(8);
             bl = rest;
             counters::prim_tests(live.count_ones());
             // SAFETY: EIGHT is set only by the AVX traversal (`intersect_avx`,
             // `occluded_avx`), called only where the CPU has AVX.
             let (mask, edges) = unsafe { w.edges8(&lo.v, &hi.v) };
-            let mut mask = mask & live;
-            while mask != 0 {
-                let lane = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let block = if lane < 4 { lo } else { hi };
-                if let Some(hit) = w.decide_lane::<ANY_HIT, 8>(&block.v, &edges, lane)
-                    && found(w, block.prim[lane % 4], hit)
-                {
-                    return true;
-                }
+            if kept_hits::<ANY_HIT, 8>(w, mask & live, &edges, |lane| if lane < 4 { lo } else { hi }, &mut found) {
+                return true;
             }
         }
     }
     for block in bl {
-        let live = live_lanes(left);
+        let live = live_lanes::<4>(left);
         left = left.saturating_sub(4);
         counters::prim_tests(live.count_ones());
         let (mask, edges) = w.edges4(&block.v);
-        let mut mask = mask & live;
-        while mask != 0 {
-            let lane = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            if let Some(hit) = w.decide_lane::<ANY_HIT, 4>(&block.v, &edges, lane)
-                && found(w, block.prim[lane], hit)
-            {
-                return true;
-            }
+        if kept_hits::<ANY_HIT, 4>(w, mask & live, &edges, |_| block, &mut found) {
+            return true;
         }
     }
     false
