@@ -64,6 +64,11 @@ pub struct BenchArgs {
     /// Also write a bar chart of Mrays/s (SVG).
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Build threads of every engine: lancer's (a rayon pool of this size) and
+    /// Embree's (its device's `threads`). 1, the default, compares single-thread
+    /// builds; tracing is one thread, one ray at a time, either way.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: u32,
 }
 
 fn default_accels() -> Vec<Engine> {
@@ -108,6 +113,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let bar = ProgressBar::new(steps).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed_precise}]").expect("valid template"),
     );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads as usize)
+        .build()
+        .map_err(|e| CliError::Usage(format!("--threads {}: {e}", args.threads)))?;
     let mut cells = Vec::new();
     for (name, mesh) in &meshes {
         bar.set_message(format!("{name}: generating rays"));
@@ -115,7 +124,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         let mut engines: Vec<Contender> = Vec::new();
         for &engine in &accels {
             bar.set_message(format!("{name}: building {}", engine.name()));
-            engines.push(Contender::build(engine, name, mesh)?);
+            engines.push(Contender::build(engine, name, mesh, &pool)?);
         }
         measure(&engines, name, mesh, &sets, args, &bar, &mut cells);
     }
@@ -152,10 +161,11 @@ struct Contender {
 }
 
 impl Contender {
-    fn build(engine: Engine, name: &str, mesh: &TriangleMesh) -> Result<Contender, CliError> {
+    /// Builds `engine` over `mesh`; lancer's builders run on `pool`'s threads.
+    fn build(engine: Engine, name: &str, mesh: &TriangleMesh, pool: &rayon::ThreadPool) -> Result<Contender, CliError> {
         match engine {
             Engine::Lancer(kind) => {
-                let accel = Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind);
+                let accel = pool.install(|| Accelerated::<TriangleMesh, AnyAccel>::with_config(mesh.clone(), &kind));
                 let stats = Accel::<TriangleMesh>::stats(accel.accel());
                 Ok(Contender {
                     label: if kind == AccelKind::Auto { "auto" } else { stats.name },
@@ -171,7 +181,7 @@ impl Contender {
             }
             #[cfg(feature = "embree")]
             Engine::Embree(mode) => {
-                let accel = crate::embree::EmbreeMesh::build(mesh.clone(), mode)
+                let accel = crate::embree::EmbreeMesh::build(mesh.clone(), mode, pool.current_num_threads())
                     .map_err(|e| CliError::file(Path::new(name), e))?;
                 Ok(Contender {
                     label: engine.name(),

@@ -4,7 +4,7 @@
 //! same rays in one process.
 //!
 //! The scene is built exactly as `../shared/tools/etrace.c` builds it: one device
-//! with `threads=1`, one triangle geometry, default (medium) build quality, and
+//! with `threads=1` (`lancer bench --threads` may ask for more), one triangle geometry, default (medium) build quality, and
 //! `RTC_SCENE_FLAG_ROBUST` for the `embree` engine (watertight on edges, the fair
 //! comparison with lancer's watertight test) or no flag for `embree-fast`
 //! (Möller–Trumbore, not watertight). Queries are `rtcIntersect1` / `rtcOccluded1`,
@@ -120,15 +120,17 @@ unsafe impl Send for EmbreeMesh {}
 unsafe impl Sync for EmbreeMesh {}
 
 impl EmbreeMesh {
-    /// Builds the Embree scene of `mesh` (one thread), timing device creation
-    /// excluded, scene creation to commit included (as etrace times it).
-    pub fn build(mesh: TriangleMesh, mode: EmbreeMode) -> Result<EmbreeMesh, String> {
+    /// Builds the Embree scene of `mesh` on `threads` build threads (etrace's
+    /// is 1), timing device creation excluded, scene creation to commit
+    /// included (as etrace times it).
+    pub fn build(mesh: TriangleMesh, mode: EmbreeMode, threads: usize) -> Result<EmbreeMesh, String> {
         let positions = mesh.positions();
         let indices = mesh.indices();
         // SAFETY: plain C calls on handles we created; buffers are written within
         // the sizes we asked Embree to allocate.
         unsafe {
-            let device = rtcNewDevice(c"threads=1".as_ptr());
+            let config = std::ffi::CString::new(format!("threads={}", threads.max(1))).expect("no NUL in a number");
+            let device = rtcNewDevice(config.as_ptr());
             if device.is_null() {
                 return Err("embree: rtcNewDevice failed".into());
             }

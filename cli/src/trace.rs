@@ -169,7 +169,7 @@ fn embree(args: &TraceArgs, mode: crate::engine::EmbreeMode) -> Result<(), CliEr
         return Err(CliError::file(&args.scene, "the embree engine traces .obj meshes only"));
     }
     let mesh = lancer::io::load_obj(&args.scene)?;
-    let shape = crate::embree::EmbreeMesh::build(mesh, mode).map_err(|e| CliError::file(&args.scene, e))?;
+    let shape = crate::embree::EmbreeMesh::build(mesh, mode, 1).map_err(|e| CliError::file(&args.scene, e))?;
     trace_with(args, &shape, None, shape.build_seconds())
 }
 

@@ -100,8 +100,24 @@ pub(crate) fn build_binary_refs(
     cfg: &BvhConfig,
     leaf: LeafCost,
 ) -> (Vec<Node>, Vec<u32>) {
+    build_refs_split_at(refs, cfg, leaf, PARALLEL_MIN)
+}
+
+/// Subtrees of at least this many references are built on rayon's threads (with
+/// the `parallel` feature, and more than one thread): a subtree this large takes
+/// about a millisecond, far more than a `join`.
+const PARALLEL_MIN: usize = 1 << 12;
+
+/// [`build_binary_refs`], with subtrees of at least `parallel_min` references
+/// built in parallel (the tests compare it with `usize::MAX`, never).
+fn build_refs_split_at(
+    refs: impl Iterator<Item = (Aabb, u32)>,
+    cfg: &BvhConfig,
+    leaf: LeafCost,
+    parallel_min: usize,
+) -> (Vec<Node>, Vec<u32>) {
     let mut prims: Vec<PrimRef> = refs.map(|(b, id)| PrimRef { min: b.min.into(), max: b.max.into(), id }).collect();
-    let mut nodes = Vec::with_capacity(2 * prims.len() / cfg.max_leaf.max(1) + 1);
+    let mut nodes = Vec::new();
     if !prims.is_empty() {
         let (mut bounds, mut centers) = (Box3::EMPTY, Box3::EMPTY);
         for p in &prims {
@@ -110,9 +126,20 @@ pub(crate) fn build_binary_refs(
             centers.grow(c, c);
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
-        let mut bins = alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]);
-        let mut b = Builder { cfg, max_depth, leaf, nodes: &mut nodes, bins: &mut bins };
-        b.node(&mut prims, 0, 0, bounds, centers);
+        // One thread: never split the work (the copies of subtrees would be all cost).
+        #[cfg(feature = "parallel")]
+        let parallel_min = if rayon::current_num_threads() > 1 { parallel_min } else { usize::MAX };
+        let capacity = 2 * prims.len() / cfg.max_leaf.max(1) + 1;
+        let mut root = Builder {
+            cfg,
+            max_depth,
+            leaf,
+            parallel_min,
+            nodes: Vec::with_capacity(capacity),
+            bins: Builder::new_bins(),
+        };
+        root.node(&mut prims, 0, 0, bounds, centers);
+        nodes = root.nodes;
     }
     nodes.shrink_to_fit();
     (nodes, prims.iter().map(|p| p.id).collect())
@@ -123,8 +150,12 @@ struct Builder<'a> {
     max_depth: usize,
     /// The SAH cost of a leaf's tests.
     leaf: LeafCost,
-    nodes: &'a mut Vec<Node>,
-    bins: &'a mut Bins,
+    /// Subtrees of at least this many references are built in parallel.
+    #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+    parallel_min: usize,
+    /// This builder's subtree, depth first, child indices relative to its root.
+    nodes: Vec<Node>,
+    bins: alloc::boxed::Box<Bins>,
 }
 
 /// A chosen split, with the children's boxes when the binned search knows them.
@@ -159,7 +190,7 @@ impl Builder<'_> {
         }
         let split = match self.cfg.builder {
             SahBuilder::Binned(bins) => {
-                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.leaf, self.bins)
+                binned_split(prims, &bounds, &centers, bins_for(bins, n), self.cfg, self.leaf, &mut self.bins)
             }
             SahBuilder::Sweep => sweep_split(prims, &bounds, self.cfg, self.leaf),
         };
@@ -186,12 +217,58 @@ impl Builder<'_> {
         let (mid, children) = if mid == 0 || mid == n { (n / 2, None) } else { (mid, children) };
         let (left, right) = prims.split_at_mut(mid);
         let [(lb, lc), (rb, rc)] = children.unwrap_or_else(|| [bounds_of(left), bounds_of(right)]);
+        #[cfg(feature = "parallel")]
+        if n >= self.parallel_min {
+            // Both children on rayon's threads, each into a tree of its own, then
+            // appended in the sequential build's order (left, then right), their
+            // child indices moved by where they land: the same nodes, bit for bit.
+            let this = &*self;
+            let (l, r) = rayon::join(
+                || this.subtree(left, first, depth + 1, lb, lc),
+                || this.subtree(right, first + mid, depth + 1, rb, rc),
+            );
+            self.append(&l);
+            let right_idx = self.nodes.len();
+            self.append(&r);
+            let node = &mut self.nodes[idx];
+            node.offset = right_idx as u32;
+            node.count = 0;
+            return;
+        }
         self.node(left, first, depth + 1, lb, lc);
         let right_idx = self.nodes.len();
         self.node(right, first + mid, depth + 1, rb, rc);
         let node = &mut self.nodes[idx];
         node.offset = right_idx as u32;
         node.count = 0;
+    }
+
+    fn new_bins() -> alloc::boxed::Box<Bins> {
+        alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3])
+    }
+
+    /// The subtree of `prims` (see [`node`](Self::node)) built by a builder of
+    /// its own, child indices relative to its root.
+    #[cfg(feature = "parallel")]
+    fn subtree(&self, prims: &mut [PrimRef], first: usize, depth: usize, bounds: Box3, centers: Box3) -> Vec<Node> {
+        let mut b = Builder {
+            cfg: self.cfg,
+            max_depth: self.max_depth,
+            leaf: self.leaf,
+            parallel_min: self.parallel_min,
+            nodes: Vec::with_capacity(2 * prims.len() / self.cfg.max_leaf.max(1) + 1),
+            bins: Builder::new_bins(),
+        };
+        b.node(prims, first, depth, bounds, centers);
+        b.nodes
+    }
+
+    /// Appends a subtree built on its own, its interior nodes' child indices
+    /// moved by where it starts.
+    #[cfg(feature = "parallel")]
+    fn append(&mut self, sub: &[Node]) {
+        let base = self.nodes.len() as u32;
+        self.nodes.extend(sub.iter().map(|&n| if n.count == 0 { Node { offset: n.offset + base, ..n } } else { n }));
     }
 }
 
@@ -425,5 +502,42 @@ fn partition_centers(v: &mut [PrimRef], pred: impl Fn(Vec3A) -> bool) -> (usize,
             return (i, lc, rc);
         }
         v.swap(i, j - 1);
+    }
+}
+
+#[cfg(all(test, feature = "parallel"))]
+mod tests {
+    use super::*;
+    use crate::accel::test_rng::Rng;
+    use glam::Vec3;
+
+    /// Subtrees built on rayon's threads and appended (each moved by where it
+    /// lands) give the sequential build's tree node for node, and its order of
+    /// references; with subtrees of 64 and up in parallel, most of the tree is
+    /// built that way.
+    #[test]
+    fn the_parallel_build_is_the_sequential_build() {
+        let mut rng = Rng(11);
+        let centres: Vec<Vec3> = (0..12).map(|_| rng.in_cube(10.0)).collect();
+        let refs: Vec<(Aabb, u32)> = (0..6000)
+            .map(|i| {
+                let p = centres[rng.below(centres.len())] + rng.in_cube(1.0);
+                let e = rng.in_cube(0.2).abs();
+                (Aabb { min: p - e, max: p + e }, i)
+            })
+            .collect();
+        let flat = |(nodes, order): (Vec<Node>, Vec<u32>)| {
+            (nodes.iter().map(|n| (n.min, n.offset, n.max, n.count)).collect::<Vec<_>>(), order)
+        };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for (cfg, leaf) in [
+            (BvhConfig::default(), LeafCost::blocks(1)),
+            (BvhConfig { max_leaf: 8, ..BvhConfig::default() }, LeafCost::pairs(4, 0.25)),
+        ] {
+            let parallel = pool.install(|| build_refs_split_at(refs.iter().copied(), &cfg, leaf, 64));
+            let sequential = build_refs_split_at(refs.iter().copied(), &cfg, leaf, usize::MAX);
+            assert!(parallel.0.len() > 1000);
+            assert_eq!(flat(parallel), flat(sequential));
+        }
     }
 }

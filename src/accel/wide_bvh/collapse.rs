@@ -30,10 +30,14 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
         Tri4::push_leaf(&mut out.blocks, mesh, &order[binary[0].offset as usize..][..binary[0].count as usize]);
         stats.leaves = 1;
         stats.max_leaf = binary[0].count as usize;
-    } else if width == 8 {
-        out.nodes = Nodes::W8(Collapser::<8>::run(mesh, binary, order, &mut out.blocks, &mut stats));
     } else {
-        out.nodes = Nodes::W4(Collapser::<4>::run(mesh, binary, order, &mut out.blocks, &mut stats));
+        let mut leaves = Vec::new();
+        out.nodes = if width == 8 {
+            Nodes::W8(Collapser::<8>::run(binary, &mut leaves, &mut stats))
+        } else {
+            Nodes::W4(Collapser::<4>::run(binary, &mut leaves, &mut stats))
+        };
+        fill_blocks(&mut out.blocks, mesh, order, &leaves);
     }
     let (count, bytes) = match &out.nodes {
         Nodes::W4(n) => (n.len(), n.capacity() * core::mem::size_of::<Node<4>>()),
@@ -46,26 +50,53 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
     out
 }
 
+/// The blocks of the `leaves` (first reference in `order`, count), in order,
+/// appended to `blocks`. With the `parallel` feature and more than one thread,
+/// runs of leaves are gathered on rayon's threads (the triangles' vertices are
+/// read in tree order, not memory order: the collapse's largest cost) and
+/// joined in order: the same blocks.
+fn fill_blocks(blocks: &mut Vec<Tri4>, mesh: &TriangleMesh, order: &[u32], leaves: &[(u32, u32)]) {
+    let push = |out: &mut Vec<Tri4>, run: &[(u32, u32)]| {
+        for &(first, count) in run {
+            Tri4::push_leaf(out, mesh, &order[first as usize..][..count as usize]);
+        }
+    };
+    #[cfg(feature = "parallel")]
+    if rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        const RUN: usize = 256;
+        let parts: Vec<Vec<Tri4>> = leaves
+            .par_chunks(RUN)
+            .map(|run| {
+                let mut part = Vec::with_capacity(run.iter().map(|l| l.1.div_ceil(4) as usize).sum());
+                push(&mut part, run);
+                part
+            })
+            .collect();
+        for part in &parts {
+            blocks.extend_from_slice(part);
+        }
+        return;
+    }
+    push(blocks, leaves);
+}
+
 struct Collapser<'a, const W: usize> {
-    mesh: &'a TriangleMesh,
     binary: &'a [BinaryNode],
-    order: &'a [u32],
     nodes: Vec<Node<W>>,
-    blocks: &'a mut Vec<Tri4>,
+    /// The leaves met, in block order: (first reference, count).
+    leaves: &'a mut Vec<(u32, u32)>,
+    /// Blocks the leaves met so far take.
+    blocks: u32,
     stats: &'a mut AccelStats,
 }
 
 impl<const W: usize> Collapser<'_, W> {
-    /// The wide nodes of a binary tree whose root is an inner node.
-    fn run(
-        mesh: &TriangleMesh,
-        binary: &[BinaryNode],
-        order: &[u32],
-        blocks: &mut Vec<Tri4>,
-        stats: &mut AccelStats,
-    ) -> Vec<Node<W>> {
+    /// The wide nodes of a binary tree whose root is an inner node, and its
+    /// leaves in the order of their blocks.
+    fn run(binary: &[BinaryNode], leaves: &mut Vec<(u32, u32)>, stats: &mut AccelStats) -> Vec<Node<W>> {
         let nodes = Vec::with_capacity(2 * binary.len() / W + 1);
-        let mut c = Collapser::<W> { mesh, binary, order, nodes, blocks, stats };
+        let mut c = Collapser::<W> { binary, nodes, leaves, blocks: 0, stats };
         c.node(0, 0);
         c.nodes
     }
@@ -102,9 +133,9 @@ impl<const W: usize> Collapser<'_, W> {
                         self.stats.leaves += 1;
                         self.stats.depth = self.stats.depth.max(depth + 1);
                         self.stats.max_leaf = self.stats.max_leaf.max(kn.count as usize);
-                        let first = self.blocks.len() as u32;
-                        let prims = &self.order[kn.offset as usize..][..kn.count as usize];
-                        Tri4::push_leaf(self.blocks, self.mesh, prims);
+                        let first = self.blocks;
+                        self.blocks += kn.count.div_ceil(4);
+                        self.leaves.push((kn.offset, kn.count));
                         (kn.aabb(), first, kn.count)
                     } else {
                         (kn.aabb(), self.node(k, depth + 1), 0)
@@ -122,5 +153,37 @@ impl<const W: usize> Collapser<'_, W> {
             node.count[lane] = count;
         }
         idx as u32
+    }
+}
+
+#[cfg(all(test, feature = "parallel"))]
+mod tests {
+    use super::*;
+    use crate::accel::bvh::{BvhConfig, LeafCost, build_binary_refs};
+    use crate::accel::prim_info::PrimInfo;
+
+    /// Blocks gathered on rayon's threads and joined give the one-thread
+    /// collapse's blocks, nodes and counts, at both widths.
+    #[test]
+    fn the_parallel_collapse_is_the_sequential_collapse() {
+        let mesh = crate::procedural::triangle_soup(5000, 0.01, 0.3, 3);
+        let info = PrimInfo::new(&mesh);
+        let refs = info.bounded.iter().map(|&i| (info.bounds[i as usize], i));
+        let (binary, order) = build_binary_refs(refs, &BvhConfig::default(), LeafCost::blocks(4));
+        for width in [4, 8] {
+            let run = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                let w = pool.install(|| collapse(&mesh, &binary, &order, width, false));
+                let nodes: Vec<_> = match &w.nodes {
+                    Nodes::W4(n) => n.iter().map(|n| (n.bounds.concat(), n.child.to_vec(), n.count.to_vec())).collect(),
+                    Nodes::W8(n) => n.iter().map(|n| (n.bounds.concat(), n.child.to_vec(), n.count.to_vec())).collect(),
+                };
+                let blocks: Vec<_> = w.blocks.iter().map(|b| (b.v, b.prim)).collect();
+                (nodes, blocks, (w.stats.leaves, w.stats.depth, w.stats.max_leaf, w.stats.nodes))
+            };
+            let (one, two) = (run(1), run(2));
+            assert!(one.1.len() > 1000, "{}", one.1.len());
+            assert_eq!(one, two);
+        }
     }
 }

@@ -50,16 +50,38 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
     // Over budget: every triangle's extra pieces scaled down alike.
     let asked: u64 = wanted.iter().map(|&k| (k - 1) as u64).sum();
     let scale = if asked > extra as u64 { extra as f64 / asked as f64 } else { 1.0 };
-    let mut refs = Vec::with_capacity(n + extra.min(asked as usize));
-    for (&i, &k) in bounded.iter().zip(&wanted) {
-        let b = bounds[i as usize];
-        let pieces = 1 + ((k - 1) as f64 * scale) as u32;
-        if pieces == 1 {
-            refs.push((b, i));
-        } else {
-            split(mesh.triangle(i as usize), b, i, pieces, &mut refs);
+    let pieces = |k: u32| 1 + ((k - 1) as f64 * scale) as u32;
+    // The pieces of triangles `ids`, whose wanted counts are `ks`, in order.
+    let emit = |ids: &[u32], ks: &[u32], out: &mut Vec<(Aabb, u32)>| {
+        for (&i, &k) in ids.iter().zip(ks) {
+            let b = bounds[i as usize];
+            let pieces = pieces(k);
+            if pieces == 1 {
+                out.push((b, i));
+            } else {
+                split(mesh.triangle(i as usize), b, i, pieces, out);
+            }
         }
+    };
+    #[cfg(feature = "parallel")]
+    if asked > 0 && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        // Chunks on rayon's threads, joined in order: the sequential references.
+        const CHUNK: usize = 1024;
+        let parts: Vec<Vec<(Aabb, u32)>> = bounded
+            .par_chunks(CHUNK)
+            .zip(wanted.par_chunks(CHUNK))
+            .map(|(ids, ks)| {
+                // At most this many (a piece too thin to halve stays whole).
+                let mut part = Vec::with_capacity(ks.iter().map(|&k| pieces(k) as usize).sum());
+                emit(ids, ks, &mut part);
+                part
+            })
+            .collect();
+        return parts.concat();
     }
+    let mut refs = Vec::with_capacity(n + extra.min(asked as usize));
+    emit(bounded, &wanted, &mut refs);
     refs
 }
 
@@ -192,5 +214,37 @@ mod tests {
         }
         // No budget, no split.
         assert_eq!(presplit(&mesh, &info.bounded, &info.bounds, 0.0).len(), 2);
+    }
+}
+
+#[cfg(all(test, feature = "parallel"))]
+mod parallel_tests {
+    use super::*;
+    use crate::accel::prim_info::PrimInfo;
+    use crate::accel::test_rng::Rng;
+
+    /// Pre-splitting in chunks on rayon's threads gives the references of the
+    /// one-thread run, in the same order.
+    #[test]
+    fn the_parallel_presplit_is_the_sequential_presplit() {
+        let mut rng = Rng(5);
+        let mut vertices = Vec::new();
+        for _ in 0..3000 {
+            // Needles in random directions, and some compact triangles.
+            let a = rng.in_cube(50.0);
+            let d = if rng.below(3) == 0 { rng.in_cube(1.0) } else { rng.in_cube(40.0) };
+            vertices.extend([a, a + d, a + d + rng.in_cube(0.05)]);
+        }
+        let faces = (0..3000u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+        let mesh = TriangleMesh::new(vertices, faces).unwrap();
+        let info = PrimInfo::new(&mesh);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| presplit(&mesh, &info.bounded, &info.bounds, 7.0))
+        };
+        let (one, two) = (run(1), run(2));
+        assert!(one.len() > 4 * 3000, "{}", one.len());
+        let key = |r: &Vec<(Aabb, u32)>| r.iter().map(|(b, i)| (b.min, b.max, *i)).collect::<Vec<_>>();
+        assert_eq!(key(&one), key(&two));
     }
 }
