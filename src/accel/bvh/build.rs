@@ -18,7 +18,7 @@ use super::{Bvh, BvhConfig, MAX_DEPTH, Node, SahBuilder};
 use crate::Aabb;
 use crate::accel::prim_info::PrimInfo;
 use alloc::vec::Vec;
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 
 /// The most bins the binned builder uses per axis.
 pub const MAX_BINS: usize = 32;
@@ -82,6 +82,47 @@ const EMPTY_BIN: Bin = Bin { bounds: Box3::EMPTY, count: 0 };
 /// The bins of all three axes, kept by the builder and reset per node (only as
 /// many as the node uses: most nodes are small).
 type Bins = [[Bin; MAX_BINS]; 3];
+
+/// The half areas of three boxes, one per lane (lane 3 unspecified): in each lane
+/// [`Box3::half_area`]'s operations in its order, (x·y + y·z) + z·x, so its
+/// value bit for bit; three boxes' products in three multiplications, summed
+/// after one transposition.
+#[inline(always)]
+fn half_areas(boxes: &[Box3; 3]) -> Vec4 {
+    use glam::Vec3Swizzles;
+    let p = boxes.map(|b| {
+        let e = (b.max - b.min).max(Vec3A::ZERO);
+        e * e.yzx() // x·y, y·z, z·x
+    });
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_movelh_ps, _mm_setr_ps, _mm_shuffle_ps, _mm_unpackhi_ps, _mm_unpacklo_ps};
+        let v = p.map(|q| {
+            // SAFETY: SSE is part of every x86-64 CPU (the target's baseline).
+            // (`_mm_setr_ps`, not `__m128::from`: glam may be built without SSE2.)
+            unsafe { _mm_setr_ps(q.x, q.y, q.z, 0.0) }
+        });
+        // SAFETY: as above; plain register shuffles.
+        let (x, y, z) = unsafe {
+            let lo = _mm_unpacklo_ps(v[0], v[1]); // p0.x p1.x p0.y p1.y
+            let hi = _mm_unpackhi_ps(v[0], v[1]); // p0.z p1.z 0 0
+            (
+                _mm_movelh_ps(lo, v[2]),                   // p0.x p1.x p2.x p2.y
+                _mm_shuffle_ps::<0b11_01_11_10>(lo, v[2]), // p0.y p1.y p2.y p2.w
+                _mm_shuffle_ps::<0b11_10_01_00>(hi, v[2]), // p0.z p1.z p2.z p2.w
+            )
+        };
+        // SAFETY: __m128 and [f32; 4] have the same size, and any bits are valid.
+        let [x, y, z] = [x, y, z]
+            .map(|r| Vec4::from_array(unsafe { core::mem::transmute::<core::arch::x86_64::__m128, [f32; 4]>(r) }));
+        x + y + z
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let [a, b, c] = p.map(|q| q.x + q.y + q.z);
+        Vec4::new(a, b, c, 0.0)
+    }
+}
 
 pub(super) fn build(info: &PrimInfo, cfg: &BvhConfig) -> Bvh {
     let (nodes, refs) =
@@ -389,37 +430,17 @@ fn binned_split(
     // equal but their numerators differ, this takes the smaller numerator, not
     // the first (+7% of the build's instructions to keep the old choice; found
     // in review, on a grid mesh).
-    let mut best: Option<(f32, usize, usize)> = None;
-    for (axis, bins_a) in bin.iter().enumerate() {
-        if scale[axis] == 0.0 {
-            continue;
-        }
-        let bins_a = &bins_a[..bins];
-        // Right-to-left: area and blocks of bins k.. for every k.
-        let mut right_area = [0.0f32; MAX_BINS];
-        let mut right_blocks = [0.0f32; MAX_BINS];
-        let mut acc = Box3::EMPTY;
-        let mut cnt = 0;
-        for k in (1..bins).rev() {
-            acc = acc.union(bins_a[k].bounds);
-            cnt += bins_a[k].count;
-            right_area[k] = acc.half_area();
-            right_blocks[k] = leaf.of(cnt);
-        }
-        let mut acc = Box3::EMPTY;
-        let mut cnt = 0;
-        for k in 1..bins {
-            acc = acc.union(bins_a[k - 1].bounds);
-            cnt += bins_a[k - 1].count;
-            if cnt == 0 || right_blocks[k] == 0.0 {
-                continue;
-            }
-            let weighted = acc.half_area() * leaf.of(cnt) + right_area[k] * right_blocks[k];
-            if best.is_none_or(|b| weighted < b.0) {
-                best = Some((weighted, axis, k));
-            }
-        }
-    }
+    //
+    // The three axes are swept at once, one SIMD lane each (as Embree's binned
+    // SAH does): per boundary the three areas in one set of products after one
+    // transposition, the three costs and comparisons in one each. Lane by lane
+    // these are the axis-by-axis operations on the same values in the same
+    // order, so the sums are those of a sweep axis by axis, bit for bit, and
+    // the winner is the first of the least in (axis, boundary) order, as it was
+    // (tested against that sweep; only a NaN sum, from boxes of infinite
+    // extent, could order differently). Bunny build −9.9% instructions,
+    // `thin_triangles` −4.0% (callgrind, one thread).
+    let best = sweep(bin, bins, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
     let (weighted, axis, at) = best?;
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let cost = cfg.traversal_cost + weighted / parent;
@@ -427,6 +448,51 @@ fn binned_split(
     let side = |r: core::ops::Range<usize>| bin[axis][r].iter().fold(Box3::EMPTY, |b, x| b.union(x.bounds));
     let children = Some([side(0..at), side(at..bins)]);
     Some(Split { axis, at, cost, children, median: false })
+}
+
+/// The first least A_L·C_L + A_R·C_R over the boundaries of the bins, all three
+/// axes at once: (that sum, axis, first bin of the right side). `cost` gives
+/// [`LeafCost::of`] of each axis's count, one per lane (lane 3: 0).
+#[inline(always)]
+fn sweep(bin: &Bins, bins: usize, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f32, usize, usize)> {
+    // Right-to-left: area and cost of bins k.. for every k, per axis.
+    let mut right_area = [Vec4::ZERO; MAX_BINS];
+    let mut right_cost = [Vec4::ZERO; MAX_BINS];
+    let (mut acc, mut count) = ([Box3::EMPTY; 3], [0u32; 3]);
+    for k in (1..bins).rev() {
+        for a in 0..3 {
+            acc[a] = acc[a].union(bin[a][k].bounds);
+            count[a] += bin[a][k].count;
+        }
+        right_area[k] = half_areas(&acc);
+        right_cost[k] = cost(count);
+    }
+    // Left-to-right: per axis, the first least cost; an axis whose centroids
+    // are flat has every reference in its bin 0, so no right side, and no
+    // candidate (the lane whose side has no reference costs 0).
+    let (mut acc, mut count) = ([Box3::EMPTY; 3], [0u32; 3]);
+    let (mut least, mut at_least) = (Vec4::ZERO, Vec4::ZERO);
+    let mut found = glam::BVec4A::splat(false);
+    for k in 1..bins {
+        for a in 0..3 {
+            acc[a] = acc[a].union(bin[a][k - 1].bounds);
+            count[a] += bin[a][k - 1].count;
+        }
+        let left_cost = cost(count);
+        let weighted = half_areas(&acc) * left_cost + right_area[k] * right_cost[k];
+        let both = left_cost.cmpne(Vec4::ZERO) & right_cost[k].cmpne(Vec4::ZERO);
+        let take = both & (!found | weighted.cmplt(least));
+        least = Vec4::select(take, weighted, least);
+        at_least = Vec4::select(take, Vec4::splat(k as f32), at_least);
+        found |= take;
+    }
+    let mut best: Option<(f32, usize, usize)> = None;
+    for axis in 0..3 {
+        if found.test(axis) && best.is_none_or(|b| least[axis] < b.0) {
+            best = Some((least[axis], axis, at_least[axis] as usize));
+        }
+    }
+    best
 }
 
 /// The exact SAH minimum: centroids sorted on each axis, every split evaluated.
@@ -502,6 +568,79 @@ fn partition_centers(v: &mut [PrimRef], pred: impl Fn(Vec3A) -> bool) -> (usize,
             return (i, lc, rc);
         }
         v.swap(i, j - 1);
+    }
+}
+
+#[cfg(test)]
+mod sweep_tests {
+    use super::*;
+    use crate::accel::test_rng::Rng;
+
+    /// The sweep axis by axis that the three-lane [`sweep`] replaced: the
+    /// reference it must equal.
+    fn sweep_by_axis(bin: &Bins, bins: usize, leaf: LeafCost) -> Option<(f32, usize, usize)> {
+        let mut best: Option<(f32, usize, usize)> = None;
+        for (axis, bins_a) in bin.iter().enumerate() {
+            let bins_a = &bins_a[..bins];
+            let mut right_area = [0.0f32; MAX_BINS];
+            let mut right_blocks = [0.0f32; MAX_BINS];
+            let (mut acc, mut cnt) = (Box3::EMPTY, 0);
+            for k in (1..bins).rev() {
+                acc = acc.union(bins_a[k].bounds);
+                cnt += bins_a[k].count;
+                right_area[k] = acc.half_area();
+                right_blocks[k] = leaf.of(cnt);
+            }
+            let (mut acc, mut cnt) = (Box3::EMPTY, 0);
+            for k in 1..bins {
+                acc = acc.union(bins_a[k - 1].bounds);
+                cnt += bins_a[k - 1].count;
+                if cnt == 0 || right_blocks[k] == 0.0 {
+                    continue;
+                }
+                let weighted = acc.half_area() * leaf.of(cnt) + right_area[k] * right_blocks[k];
+                if best.is_none_or(|b| weighted < b.0) {
+                    best = Some((weighted, axis, k));
+                }
+            }
+        }
+        best
+    }
+
+    /// Random bins (some empty, some axes flat: all in bin 0, some costs tied by
+    /// repeated boxes) swept three lanes at once give the axis-by-axis answer:
+    /// the same least sum bit for bit, the same axis and boundary.
+    #[test]
+    fn the_three_lane_sweep_is_the_sweep_by_axis() {
+        let mut rng = Rng(3);
+        for case in 0..20_000 {
+            let bins = 2 + rng.below(MAX_BINS - 1);
+            let mut bin: Bins = [[EMPTY_BIN; MAX_BINS]; 3];
+            let shared = rng.in_cube(4.0);
+            for bins_a in bin.iter_mut() {
+                let flat = rng.below(6) == 0;
+                for (k, b) in bins_a[..bins].iter_mut().enumerate() {
+                    if rng.below(4) == 0 || (flat && k > 0) {
+                        continue;
+                    }
+                    let most = if rng.below(8) == 0 { 100_000 } else { 9 };
+                    let count = 1 + rng.below(most) as u32;
+                    let (p, q) =
+                        if rng.below(5) == 0 { (shared, shared) } else { (rng.in_cube(4.0), rng.in_cube(4.0)) };
+                    b.bounds = Box3 { min: p.min(q).into(), max: p.max(q).into() };
+                    b.count = count;
+                }
+            }
+            for leaf in [LeafCost::blocks(1), LeafCost::blocks(4), LeafCost::pairs(4, 0.25), LeafCost::pairs(4, 0.3)] {
+                let want = sweep_by_axis(&bin, bins, leaf);
+                let got = sweep(&bin, bins, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
+                assert_eq!(
+                    got.map(|(w, a, k)| (w.to_bits(), a, k)),
+                    want.map(|(w, a, k)| (w.to_bits(), a, k)),
+                    "case {case}, {bins} bins"
+                );
+            }
+        }
     }
 }
 
