@@ -46,7 +46,8 @@ pub struct BenchArgs {
     /// Rays per kind and mesh.
     #[arg(long, default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(1..=50_000_000))]
     n: u64,
-    /// Passes per cell; the best is reported.
+    /// Passes per cell, and builds per engine and mesh; the best of each is
+    /// reported.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
     repeat: u32,
     /// Seed of the ray generator.
@@ -121,11 +122,24 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     for (name, mesh) in &meshes {
         bar.set_message(format!("{name}: generating rays"));
         let sets = ray_sets(name, mesh, args)?;
-        let mut engines: Vec<Contender> = Vec::new();
-        for &engine in &accels {
-            bar.set_message(format!("{name}: building {}", engine.name()));
-            engines.push(Contender::build(engine, name, mesh, &pool)?);
+        // Each engine built `repeat` times, alternated as the passes are (see
+        // `measure`); the fastest build is reported, the last one traced.
+        let mut built: Vec<Option<Contender>> = accels.iter().map(|_| None).collect();
+        let mut fastest = vec![f64::INFINITY; accels.len()];
+        for pass in 0..args.repeat as usize {
+            for k in 0..accels.len() {
+                let i = (pass + k) % accels.len();
+                bar.set_message(format!("{name}: building {}", accels[i].name()));
+                let c = Contender::build(accels[i], name, mesh, &pool)?;
+                fastest[i] = fastest[i].min(c.build_ms);
+                built[i] = Some(c);
+            }
         }
+        let engines: Vec<Contender> = built
+            .into_iter()
+            .zip(fastest)
+            .map(|(c, ms)| Contender { build_ms: ms, ..c.expect("repeat >= 1") })
+            .collect();
         measure(&engines, name, mesh, &sets, args, &bar, &mut cells);
     }
     bar.finish_and_clear();
