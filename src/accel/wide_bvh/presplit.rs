@@ -59,7 +59,7 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
             if pieces == 1 {
                 out.push((b, i));
             } else {
-                split(mesh.triangle(i as usize), b, i, pieces, out);
+                split(&Clipped::new(mesh.triangle(i as usize)), b, i, pieces, out);
             }
         }
     };
@@ -87,7 +87,7 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
 
 /// Pushes `pieces` references of triangle `id` (the part inside `b`), cutting `b`
 /// in half along its longest axis.
-fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aabb, u32)>) {
+fn split(tri: &Clipped, b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aabb, u32)>) {
     if b.is_empty() {
         return;
     }
@@ -126,6 +126,24 @@ fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aab
     }
 }
 
+/// A triangle to clip: its vertices in f64 and the tolerance of a crossing,
+/// formed once for all its pieces' clips, not once per clip (−9.5% of the
+/// pre-split's instructions on `thin_triangles`, where a triangle of 64 pieces
+/// is clipped 126 times).
+struct Clipped {
+    v: [glam::DVec3; 3],
+    /// 8 f64 ulps of the coordinates' scale (see [`slab_clip`]).
+    tol: f64,
+}
+
+impl Clipped {
+    fn new(tri: [glam::Vec3; 3]) -> Clipped {
+        let v = tri.map(|p| p.as_dvec3());
+        let m = v.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max);
+        Clipped { v, tol: 8.0 * f64::EPSILON * m }
+    }
+}
+
 /// The box of the part of `tri` between the planes x_axis = `lo` and `hi`, rounded
 /// outwards: the vertices inside the slab and the edges' crossings of its two
 /// planes, each computed in one step from the f32 vertices in f64 (no clip
@@ -134,11 +152,9 @@ fn split(tri: [glam::Vec3; 3], b: Aabb, id: u32, pieces: u32, out: &mut Vec<(Aab
 /// box; intersected with the parent piece by the caller, it is what the exact
 /// `clip_triangle` gives along this axis at a fraction of its cost (measured
 /// 17× the build's instructions on `thin_triangles` with exact clipping).
-fn slab_clip(tri: [glam::Vec3; 3], axis: usize, lo: f32, hi: f32) -> Aabb {
-    let v = tri.map(|p| p.as_dvec3());
+fn slab_clip(tri: &Clipped, axis: usize, lo: f32, hi: f32) -> Aabb {
+    let (v, tol) = (tri.v, tri.tol);
     let (lo, hi) = (lo as f64, hi as f64);
-    let m = v.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max);
-    let tol = 8.0 * f64::EPSILON * m;
     let (mut min, mut max) = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
     let mut add = |x: glam::DVec3, t: f64| {
         min = min.min(x - glam::DVec3::splat(t));
