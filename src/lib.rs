@@ -6,7 +6,9 @@
 //! slab test), reflection and refraction, transforms and instances.
 //!
 //! `#![no_std]` + `alloc` unless the `std` feature (on by default) is enabled; the
-//! `scene` feature (default) adds the TOML scene-file loader.
+//! `scene` feature (default) adds the TOML scene-file loader, the `parallel`
+//! feature (default, std) builds the BVHs on rayon's threads, giving the same
+//! tree as one thread.
 //!
 //! ```
 //! use lancer::{Camera, Ray, Shape, Sphere, glam::Vec3};

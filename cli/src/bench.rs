@@ -220,7 +220,8 @@ fn passes<S: Shape + 'static>(shape: S) -> Pass {
 /// each, ...) so that a drift of the machine's speed during the run (these VMs
 /// drift by 1.5x within minutes) falls on all of them alike: the ratios between
 /// structures are then those of one moment, not of two. All structures of a
-/// mesh are built and held at once for that (peak memory: their sum).
+/// mesh are built and held at once for that (peak memory: their sum, and while
+/// one is rebuilt, two of it).
 fn measure(
     engines: &[Contender],
     name: &str,

@@ -4,7 +4,8 @@
 //! same rays in one process.
 //!
 //! The scene is built exactly as `../shared/tools/etrace.c` builds it: one device
-//! with `threads=1` (`lancer bench --threads` may ask for more), one triangle geometry, default (medium) build quality, and
+//! with `threads=1` (`lancer bench --threads` may ask for more), one triangle
+//! geometry, default (medium) build quality, and
 //! `RTC_SCENE_FLAG_ROBUST` for the `embree` engine (watertight on edges, the fair
 //! comparison with lancer's watertight test) or no flag for `embree-fast`
 //! (Möller–Trumbore, not watertight). Queries are `rtcIntersect1` / `rtcOccluded1`,

@@ -104,7 +104,13 @@ pub fn run(args: &TraceArgs) -> Result<(), CliError> {
     }
     match args.accel {
         Engine::Lancer(kind) => {
-            let scene = load_scene_or_mesh(&args.scene, kind)?;
+            // Single-threaded, as the contract says (the kernel's `parallel`
+            // build would take every core): build_ms compares with etrace's.
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .map_err(|e| CliError::Engine(format!("a one-thread pool: {e}")))?;
+            let scene = pool.install(|| load_scene_or_mesh(&args.scene, kind))?;
             // The loader built every accelerator; its clock covers exactly that.
             let stats = scene.accel_stats();
             trace_with(args, &scene, Some(&stats), stats.build_seconds)

@@ -94,12 +94,13 @@ fn half_areas(boxes: &[Box3; 3]) -> Vec4 {
         let e = (b.max - b.min).max(Vec3A::ZERO);
         e * e.yzx() // x·y, y·z, z·x
     });
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
     {
         use core::arch::x86_64::{_mm_movelh_ps, _mm_setr_ps, _mm_shuffle_ps, _mm_unpackhi_ps, _mm_unpacklo_ps};
         let v = p.map(|q| {
-            // SAFETY: SSE is part of every x86-64 CPU (the target's baseline).
-            // (`_mm_setr_ps`, not `__m128::from`: glam may be built without SSE2.)
+            // SAFETY: the target has SSE (the cfg above; every hosted x86-64
+            // target does). (`_mm_setr_ps`, not `__m128::from`: glam may be
+            // built without SSE2.)
             unsafe { _mm_setr_ps(q.x, q.y, q.z, 0.0) }
         });
         // SAFETY: as above; plain register shuffles.
@@ -117,7 +118,7 @@ fn half_areas(boxes: &[Box3; 3]) -> Vec4 {
             .map(|r| Vec4::from_array(unsafe { core::mem::transmute::<core::arch::x86_64::__m128, [f32; 4]>(r) }));
         x + y + z
     }
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
     {
         let [a, b, c] = p.map(|q| q.x + q.y + q.z);
         Vec4::new(a, b, c, 0.0)
@@ -151,6 +152,7 @@ const PARALLEL_MIN: usize = 1 << 12;
 
 /// [`build_binary_refs`], with subtrees of at least `parallel_min` references
 /// built in parallel (the tests compare it with `usize::MAX`, never).
+#[cfg_attr(not(feature = "parallel"), allow(unused_variables))]
 fn build_refs_split_at(
     refs: impl Iterator<Item = (Aabb, u32)>,
     cfg: &BvhConfig,
@@ -168,13 +170,16 @@ fn build_refs_split_at(
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
         // One thread: never split the work (the copies of subtrees would be all cost).
+        // (The size first: asking rayon starts its global pool.)
         #[cfg(feature = "parallel")]
-        let parallel_min = if rayon::current_num_threads() > 1 { parallel_min } else { usize::MAX };
+        let parallel_min =
+            if prims.len() >= parallel_min && rayon::current_num_threads() > 1 { parallel_min } else { usize::MAX };
         let capacity = 2 * prims.len() / cfg.max_leaf.max(1) + 1;
         let mut root = Builder {
             cfg,
             max_depth,
             leaf,
+            #[cfg(feature = "parallel")]
             parallel_min,
             nodes: Vec::with_capacity(capacity),
             bins: Builder::new_bins(),
@@ -192,7 +197,7 @@ struct Builder<'a> {
     /// The SAH cost of a leaf's tests.
     leaf: LeafCost,
     /// Subtrees of at least this many references are built in parallel.
-    #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+    #[cfg(feature = "parallel")]
     parallel_min: usize,
     /// This builder's subtree, depth first, child indices relative to its root.
     nodes: Vec<Node>,
@@ -452,7 +457,7 @@ fn binned_split(
     // (tested against that sweep; only a NaN sum, from boxes of infinite
     // extent, could order differently). Bunny build −9.9% instructions,
     // `thin_triangles` −4.0% (callgrind, one thread).
-    let best = sweep(bin, bins, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
+    let best = sweep(bin, bins, scale, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
     let (weighted, axis, at) = best?;
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let cost = cfg.traversal_cost + weighted / parent;
@@ -463,10 +468,11 @@ fn binned_split(
 }
 
 /// The first least A_L·C_L + A_R·C_R over the boundaries of the bins, all three
-/// axes at once: (that sum, axis, first bin of the right side). `cost` gives
-/// [`LeafCost::of`] of each axis's count, one per lane (lane 3: 0).
+/// axes at once, axes of `scale` 0 left out: (that sum, axis, first bin of the
+/// right side). `cost` gives [`LeafCost::of`] of each axis's count, one per
+/// lane (lane 3: 0).
 #[inline(always)]
-fn sweep(bin: &Bins, bins: usize, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f32, usize, usize)> {
+fn sweep(bin: &Bins, bins: usize, scale: Vec3A, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f32, usize, usize)> {
     // Right-to-left: area and cost of bins k.. for every k, per axis.
     let mut right_area = [Vec4::ZERO; MAX_BINS];
     let mut right_cost = [Vec4::ZERO; MAX_BINS];
@@ -479,9 +485,12 @@ fn sweep(bin: &Bins, bins: usize, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f3
         right_area[k] = half_areas(&acc);
         right_cost[k] = cost(count);
     }
-    // Left-to-right: per axis, the first least cost; an axis whose centroids
-    // are flat has every reference in its bin 0, so no right side, and no
-    // candidate (the lane whose side has no reference costs 0).
+    // Left-to-right: per axis, the first least cost. An axis of scale 0 has
+    // no candidate, as the sweep axis by axis skipped it: flat centroids, or
+    // an extent that overflowed to ∞ (centroids near f32::MAX, whose NaN bins
+    // went to the last one: found in review). A side without references
+    // costs 0 and is no candidate either (lane 3 never has any).
+    let live = Vec4::new(scale.x, scale.y, scale.z, 0.0).cmpne(Vec4::ZERO);
     let (mut acc, mut count) = ([Box3::EMPTY; 3], [0u32; 3]);
     let (mut least, mut at_least) = (Vec4::ZERO, Vec4::ZERO);
     let mut found = glam::BVec4A::splat(false);
@@ -492,7 +501,7 @@ fn sweep(bin: &Bins, bins: usize, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f3
         }
         let left_cost = cost(count);
         let weighted = half_areas(&acc) * left_cost + right_area[k] * right_cost[k];
-        let both = left_cost.cmpne(Vec4::ZERO) & right_cost[k].cmpne(Vec4::ZERO);
+        let both = live & left_cost.cmpne(Vec4::ZERO) & right_cost[k].cmpne(Vec4::ZERO);
         let take = both & (!found | weighted.cmplt(least));
         least = Vec4::select(take, weighted, least);
         at_least = Vec4::select(take, Vec4::splat(k as f32), at_least);
@@ -590,9 +599,12 @@ mod sweep_tests {
 
     /// The sweep axis by axis that the three-lane [`sweep`] replaced: the
     /// reference it must equal.
-    fn sweep_by_axis(bin: &Bins, bins: usize, leaf: LeafCost) -> Option<(f32, usize, usize)> {
+    fn sweep_by_axis(bin: &Bins, bins: usize, scale: Vec3A, leaf: LeafCost) -> Option<(f32, usize, usize)> {
         let mut best: Option<(f32, usize, usize)> = None;
         for (axis, bins_a) in bin.iter().enumerate() {
+            if scale[axis] == 0.0 {
+                continue;
+            }
             let bins_a = &bins_a[..bins];
             let mut right_area = [0.0f32; MAX_BINS];
             let mut right_blocks = [0.0f32; MAX_BINS];
@@ -619,8 +631,9 @@ mod sweep_tests {
         best
     }
 
-    /// Random bins (some empty, some axes flat: all in bin 0, some costs tied by
-    /// repeated boxes) swept three lanes at once give the axis-by-axis answer:
+    /// Random bins (some empty, some axes flat: all in bin 0, some of scale 0,
+    /// some costs tied by repeated boxes) swept three lanes at once give the
+    /// axis-by-axis answer:
     /// the same least sum bit for bit, the same axis and boundary.
     #[test]
     fn the_three_lane_sweep_is_the_sweep_by_axis() {
@@ -629,6 +642,9 @@ mod sweep_tests {
             let bins = 2 + rng.below(MAX_BINS - 1);
             let mut bin: Bins = [[EMPTY_BIN; MAX_BINS]; 3];
             let shared = rng.in_cube(4.0);
+            // Scale 0 on some axes: flat ones (all in bin 0), and overflowed
+            // ones, whose references are spread over the bins.
+            let scale = Vec3A::from([0, 1, 2].map(|_| if rng.below(5) == 0 { 0.0 } else { 1.0 }));
             for bins_a in bin.iter_mut() {
                 let flat = rng.below(6) == 0;
                 for (k, b) in bins_a[..bins].iter_mut().enumerate() {
@@ -644,8 +660,8 @@ mod sweep_tests {
                 }
             }
             for leaf in [LeafCost::blocks(1), LeafCost::blocks(4), LeafCost::pairs(4, 0.25), LeafCost::pairs(4, 0.3)] {
-                let want = sweep_by_axis(&bin, bins, leaf);
-                let got = sweep(&bin, bins, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
+                let want = sweep_by_axis(&bin, bins, scale, leaf);
+                let got = sweep(&bin, bins, scale, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
                 assert_eq!(
                     got.map(|(w, a, k)| (w.to_bits(), a, k)),
                     want.map(|(w, a, k)| (w.to_bits(), a, k)),
@@ -654,33 +670,32 @@ mod sweep_tests {
             }
         }
     }
-}
 
-/// The partition's one-lane test is [`bins_of`]'s bin compared with the split
-/// bin, for centroids anywhere in the box, on bin boundaries and at its ends.
-#[cfg(test)]
-#[test]
-fn the_partition_test_is_the_bin_comparison() {
-    let mut rng = crate::accel::test_rng::Rng(9);
-    for _ in 0..200_000 {
-        let bins = 2 + rng.below(MAX_BINS - 1);
-        let lo = Vec3A::from(rng.in_cube(100.0));
-        let ext = Vec3A::from(rng.in_cube(50.0).abs()) * if rng.below(8) == 0 { 1e-30 } else { 1.0 };
-        let centers = Box3 { min: lo, max: lo + ext };
-        let (lo, scale) = bin_params(&centers, bins);
-        let top = Vec3A::splat((bins - 1) as f32);
-        let axis = rng.below(3);
-        let at = 1 + rng.below(bins - 1);
-        let mut c = centers.min + ext * Vec3A::from(rng.in_cube(0.5).abs() * 2.0);
-        if rng.below(3) == 0 {
-            // On a boundary, or at an end of the box.
-            let k = rng.below(bins + 1) as f32;
-            c[axis] = if scale[axis] > 0.0 { lo[axis] + k / scale[axis] } else { lo[axis] };
-            c[axis] = c[axis].clamp(centers.min[axis], centers.max[axis]);
+    /// The partition's one-lane test is [`bins_of`]'s bin compared with the split
+    /// bin, for centroids anywhere in the box, on bin boundaries and at its ends.
+    #[test]
+    fn the_partition_test_is_the_bin_comparison() {
+        let mut rng = Rng(9);
+        for _ in 0..200_000 {
+            let bins = 2 + rng.below(MAX_BINS - 1);
+            let lo = Vec3A::from(rng.in_cube(100.0));
+            let ext = Vec3A::from(rng.in_cube(50.0).abs()) * if rng.below(8) == 0 { 1e-30 } else { 1.0 };
+            let centers = Box3 { min: lo, max: lo + ext };
+            let (lo, scale) = bin_params(&centers, bins);
+            let top = Vec3A::splat((bins - 1) as f32);
+            let axis = rng.below(3);
+            let at = 1 + rng.below(bins - 1);
+            let mut c = centers.min + ext * Vec3A::from(rng.in_cube(0.5).abs() * 2.0);
+            if rng.below(3) == 0 {
+                // On a boundary, or at an end of the box.
+                let k = rng.below(bins + 1) as f32;
+                c[axis] = if scale[axis] > 0.0 { lo[axis] + k / scale[axis] } else { lo[axis] };
+                c[axis] = c[axis].clamp(centers.min[axis], centers.max[axis]);
+            }
+            let want = bins_of(c, lo, scale, top)[axis] < at;
+            let got = left_of(c[axis], lo[axis], scale[axis], at as f32);
+            assert_eq!(got, want, "{c} {lo} {scale} {bins} bins, axis {axis}, at {at}");
         }
-        let want = bins_of(c, lo, scale, top)[axis] < at;
-        let got = left_of(c[axis], lo[axis], scale[axis], at as f32);
-        assert_eq!(got, want, "{c} {lo} {scale} {bins} bins, axis {axis}, at {at}");
     }
 }
 

@@ -62,13 +62,15 @@ fn fill_blocks(blocks: &mut Vec<Tri4>, mesh: &TriangleMesh, order: &[u32], leave
         }
     };
     #[cfg(feature = "parallel")]
-    if rayon::current_num_threads() > 1 {
+    const RUN: usize = 256;
+    // (The size first: asking rayon starts its global pool.)
+    #[cfg(feature = "parallel")]
+    if leaves.len() > RUN && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        const RUN: usize = 256;
         let parts: Vec<Vec<Tri4>> = leaves
             .par_chunks(RUN)
             .map(|run| {
-                let mut part = Vec::with_capacity(run.iter().map(|l| l.1.div_ceil(4) as usize).sum());
+                let mut part = Vec::with_capacity(run.iter().map(|l| Tri4::blocks_of(l.1) as usize).sum());
                 push(&mut part, run);
                 part
             })
@@ -134,7 +136,7 @@ impl<const W: usize> Collapser<'_, W> {
                         self.stats.depth = self.stats.depth.max(depth + 1);
                         self.stats.max_leaf = self.stats.max_leaf.max(kn.count as usize);
                         let first = self.blocks;
-                        self.blocks += kn.count.div_ceil(4);
+                        self.blocks += Tri4::blocks_of(kn.count);
                         self.leaves.push((kn.offset, kn.count));
                         (kn.aabb(), first, kn.count)
                     } else {

@@ -57,7 +57,7 @@ pub(crate) const EMPTY: u32 = u32::MAX;
 
 /// Four triangles of a leaf as it stores them, by coordinate for the four-lane
 /// watertight test ([`Coords4`]), with their numbers in the mesh. A leaf of
-/// `count` triangles is `count.div_ceil(4)` blocks from its `child`; the lanes
+/// `count` triangles is `Tri4::blocks_of(count)` blocks from its `child`; the lanes
 /// past `count` in its last are zero and never tested.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(16))]
@@ -67,9 +67,17 @@ pub(crate) struct Tri4 {
 }
 
 impl Tri4 {
+    /// Triangles per block.
+    const LANES: usize = 4;
+
+    /// The blocks a leaf of `count` triangles takes.
+    pub(crate) fn blocks_of(count: u32) -> u32 {
+        count.div_ceil(Tri4::LANES as u32)
+    }
+
     /// The blocks of the triangles `prims` of `mesh`, in order.
     fn push_leaf(blocks: &mut Vec<Tri4>, mesh: &TriangleMesh, prims: &[u32]) {
-        for chunk in prims.chunks(4) {
+        for chunk in prims.chunks(Tri4::LANES) {
             let mut block = Tri4 { v: [[[0.0; 4]; 3]; 3], prim: [0; 4] };
             for (lane, &p) in chunk.iter().enumerate() {
                 for (j, vertex) in mesh.triangle(p as usize).iter().enumerate() {

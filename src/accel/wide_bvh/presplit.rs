@@ -23,6 +23,10 @@ use alloc::vec::Vec;
 /// box around it can have (twice its area); one piece per this much excess.
 const MIN_EXCESS_RATIO: f64 = 16.0;
 
+/// Triangles per task of the parallel pre-split.
+#[cfg(feature = "parallel")]
+const CHUNK: usize = 1024;
+
 /// Most pieces per triangle.
 const MAX_PIECES: u32 = 64;
 
@@ -50,12 +54,12 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
     // Over budget: every triangle's extra pieces scaled down alike.
     let asked: u64 = wanted.iter().map(|&k| (k - 1) as u64).sum();
     let scale = if asked > extra as u64 { extra as f64 / asked as f64 } else { 1.0 };
-    let pieces = |k: u32| 1 + ((k - 1) as f64 * scale) as u32;
+    let pieces_of = |k: u32| 1 + ((k - 1) as f64 * scale) as u32;
     // The pieces of triangles `ids`, whose wanted counts are `ks`, in order.
     let emit = |ids: &[u32], ks: &[u32], out: &mut Vec<(Aabb, u32)>| {
         for (&i, &k) in ids.iter().zip(ks) {
             let b = bounds[i as usize];
-            let pieces = pieces(k);
+            let pieces = pieces_of(k);
             if pieces == 1 {
                 out.push((b, i));
             } else {
@@ -63,17 +67,17 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
             }
         }
     };
+    // (The sizes first: asking rayon starts its global pool.)
     #[cfg(feature = "parallel")]
-    if asked > 0 && rayon::current_num_threads() > 1 {
+    if asked > 0 && n > CHUNK && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
         // Chunks on rayon's threads, joined in order: the sequential references.
-        const CHUNK: usize = 1024;
         let parts: Vec<Vec<(Aabb, u32)>> = bounded
             .par_chunks(CHUNK)
             .zip(wanted.par_chunks(CHUNK))
             .map(|(ids, ks)| {
                 // At most this many (a piece too thin to halve stays whole).
-                let mut part = Vec::with_capacity(ks.iter().map(|&k| pieces(k) as usize).sum());
+                let mut part = Vec::with_capacity(ks.iter().map(|&k| pieces_of(k) as usize).sum());
                 emit(ids, ks, &mut part);
                 part
             })

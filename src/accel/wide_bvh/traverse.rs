@@ -241,7 +241,7 @@ mod avx {
 /// The blocks of the leaf of `count` triangles from block `first`.
 #[inline(always)]
 fn leaf_blocks(blocks: &[Tri4], first: u32, count: u32) -> &[Tri4] {
-    &blocks[first as usize..(first + count.div_ceil(4)) as usize]
+    &blocks[first as usize..(first + Tri4::blocks_of(count)) as usize]
 }
 
 /// The lanes of a leaf's `N` (4, or 8 for two blocks) next lanes that hold
