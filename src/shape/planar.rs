@@ -1,7 +1,7 @@
 //! What the planar shapes share: the ray–plane parameter and the projection of a
 //! plane onto its dominant coordinate plane for 2D inside tests.
 
-use super::box_clamp::clamp_t_to_box;
+use super::box_clamp::{box_interval, clamp_into};
 use crate::{Aabb, Ray};
 use glam::{Vec2, Vec3};
 
@@ -51,11 +51,21 @@ pub(crate) fn ray_plane_t(ray: &Ray, point: Vec3, normal: Vec3) -> Option<f32> {
 /// tolerances beside its box; a ray from the origin, 58). The inside test must
 /// see the plane point, not the clamped one: a ray that meets the plane beside the
 /// shape can cross its box elsewhere, above a point of the outline.
+///
+/// A ray that passes beside the box altogether misses: every point of the shape
+/// is in its box, so a plane point that the inside test accepted there is one of
+/// the plane through a vertex, not of the shape (fuzzed: a polygon far from
+/// planar, one vertex 3·10⁴ off the others' plane, met by a ray 0.023 beside its
+/// box; the nearest point beside it was reported as the hit).
 #[inline]
 pub(crate) fn t_in_box(ray: &Ray, t: f32, bounds: &Aabb) -> Option<f32> {
     let o = ray.origin.as_dvec3();
-    let t = clamp_t_to_box(bounds.min.as_dvec3() - o, bounds.max.as_dvec3() - o, ray.dir.as_dvec3().recip(), t as f64)
-        as f32;
+    let (lo, hi, inv_d) = (bounds.min.as_dvec3() - o, bounds.max.as_dvec3() - o, ray.dir.as_dvec3().recip());
+    let interval = box_interval(lo, hi, inv_d);
+    if interval.0 > interval.1 {
+        return None;
+    }
+    let t = clamp_into(interval, lo, hi, inv_d, t as f64) as f32;
     ray.contains(t).then_some(t)
 }
 
