@@ -14,6 +14,7 @@ mod bvh;
 mod clip;
 pub mod counters;
 mod grid;
+mod in_order;
 mod kdtree;
 mod mailbox;
 mod octree;

@@ -170,20 +170,10 @@ fn build_refs_split_at(
         }
         let max_depth = cfg.max_depth.clamp(1, MAX_DEPTH);
         // One thread: never split the work (the copies of subtrees would be all cost).
-        // (The size first: asking rayon starts its global pool.)
         #[cfg(feature = "parallel")]
         let parallel_min =
-            if prims.len() >= parallel_min && rayon::current_num_threads() > 1 { parallel_min } else { usize::MAX };
-        let capacity = 2 * prims.len() / cfg.max_leaf.max(1) + 1;
-        let mut root = Builder {
-            cfg,
-            max_depth,
-            leaf,
-            #[cfg(feature = "parallel")]
-            parallel_min,
-            nodes: Vec::with_capacity(capacity),
-            bins: Builder::new_bins(),
-        };
+            if crate::accel::in_order::worth_threads(prims.len(), parallel_min) { parallel_min } else { usize::MAX };
+        let mut root = Builder::new(cfg, max_depth, leaf, parallel_min, prims.len());
         root.node(&mut prims, 0, 0, bounds, centers);
         nodes = root.nodes;
     }
@@ -263,48 +253,64 @@ impl Builder<'_> {
         let (mid, children) = if mid == 0 || mid == n { (n / 2, None) } else { (mid, children) };
         let (left, right) = prims.split_at_mut(mid);
         let [(lb, lc), (rb, rc)] = children.unwrap_or_else(|| [bounds_of(left), bounds_of(right)]);
-        #[cfg(feature = "parallel")]
-        if n >= self.parallel_min {
-            // Both children on rayon's threads, each into a tree of its own, then
-            // appended in the sequential build's order (left, then right), their
-            // child indices moved by where they land: the same nodes, bit for bit.
-            let this = &*self;
-            let (l, r) = rayon::join(
-                || this.subtree(left, first, depth + 1, lb, lc),
-                || this.subtree(right, first + mid, depth + 1, rb, rc),
-            );
-            self.append(&l);
-            let right_idx = self.nodes.len();
-            self.append(&r);
-            let node = &mut self.nodes[idx];
-            node.offset = right_idx as u32;
-            node.count = 0;
-            return;
-        }
-        self.node(left, first, depth + 1, lb, lc);
-        let right_idx = self.nodes.len();
-        self.node(right, first + mid, depth + 1, rb, rc);
+        let right_idx = self.children([left, right], [first, first + mid], depth + 1, [(lb, lc), (rb, rc)]);
         let node = &mut self.nodes[idx];
         node.offset = right_idx as u32;
         node.count = 0;
     }
 
-    fn new_bins() -> alloc::boxed::Box<Bins> {
-        alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3])
+    /// The subtrees of the two children (references `prims`, starting at
+    /// `first` in the final order, with their boxes and centroid boxes), left
+    /// then right after the nodes so far; returns the right one's index.
+    fn children(
+        &mut self,
+        prims: [&mut [PrimRef]; 2],
+        first: [usize; 2],
+        depth: usize,
+        boxes: [(Box3, Box3); 2],
+    ) -> usize {
+        let [left, right] = prims;
+        let [(lb, lc), (rb, rc)] = boxes;
+        #[cfg(feature = "parallel")]
+        if left.len() + right.len() >= self.parallel_min {
+            // Both on rayon's threads, each into a tree of its own, then appended
+            // in the sequential build's order, their child indices moved by
+            // where they land: the same nodes, bit for bit.
+            let this = &*self;
+            let (l, r) = rayon::join(
+                || this.subtree(left, first[0], depth, lb, lc),
+                || this.subtree(right, first[1], depth, rb, rc),
+            );
+            self.append(&l);
+            let right_idx = self.nodes.len();
+            self.append(&r);
+            return right_idx;
+        }
+        self.node(left, first[0], depth, lb, lc);
+        let right_idx = self.nodes.len();
+        self.node(right, first[1], depth, rb, rc);
+        right_idx
+    }
+
+    /// A builder with room for the tree of `n` references.
+    #[cfg_attr(not(feature = "parallel"), allow(unused_variables))]
+    fn new<'c>(cfg: &'c BvhConfig, max_depth: usize, leaf: LeafCost, parallel_min: usize, n: usize) -> Builder<'c> {
+        Builder {
+            cfg,
+            max_depth,
+            leaf,
+            #[cfg(feature = "parallel")]
+            parallel_min,
+            nodes: Vec::with_capacity(2 * n / cfg.max_leaf.max(1) + 1),
+            bins: alloc::boxed::Box::new([[EMPTY_BIN; MAX_BINS]; 3]),
+        }
     }
 
     /// The subtree of `prims` (see [`node`](Self::node)) built by a builder of
     /// its own, child indices relative to its root.
     #[cfg(feature = "parallel")]
     fn subtree(&self, prims: &mut [PrimRef], first: usize, depth: usize, bounds: Box3, centers: Box3) -> Vec<Node> {
-        let mut b = Builder {
-            cfg: self.cfg,
-            max_depth: self.max_depth,
-            leaf: self.leaf,
-            parallel_min: self.parallel_min,
-            nodes: Vec::with_capacity(2 * prims.len() / self.cfg.max_leaf.max(1) + 1),
-            bins: Builder::new_bins(),
-        };
+        let mut b = Builder::new(self.cfg, self.max_depth, self.leaf, self.parallel_min, prims.len());
         b.node(prims, first, depth, bounds, centers);
         b.nodes
     }
@@ -457,7 +463,7 @@ fn binned_split(
     // (tested against that sweep; only a NaN sum, from boxes of infinite
     // extent, could order differently). Bunny build −9.9% instructions,
     // `thin_triangles` −4.0% (callgrind, one thread).
-    let best = sweep(bin, bins, scale, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
+    let best = sweep(bin, bins, scale, leaf);
     let (weighted, axis, at) = best?;
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let cost = cfg.traversal_cost + weighted / parent;
@@ -469,10 +475,11 @@ fn binned_split(
 
 /// The first least A_L·C_L + A_R·C_R over the boundaries of the bins, all three
 /// axes at once, axes of `scale` 0 left out: (that sum, axis, first bin of the
-/// right side). `cost` gives [`LeafCost::of`] of each axis's count, one per
-/// lane (lane 3: 0).
+/// right side).
 #[inline(always)]
-fn sweep(bin: &Bins, bins: usize, scale: Vec3A, cost: impl Fn([u32; 3]) -> Vec4) -> Option<(f32, usize, usize)> {
+fn sweep(bin: &Bins, bins: usize, scale: Vec3A, leaf: LeafCost) -> Option<(f32, usize, usize)> {
+    // Each axis's leaf cost, one per lane (lane 3: 0).
+    let cost = |c: [u32; 3]| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0);
     // Right-to-left: area and cost of bins k.. for every k, per axis.
     let mut right_area = [Vec4::ZERO; MAX_BINS];
     let mut right_cost = [Vec4::ZERO; MAX_BINS];
@@ -661,7 +668,7 @@ mod sweep_tests {
             }
             for leaf in [LeafCost::blocks(1), LeafCost::blocks(4), LeafCost::pairs(4, 0.25), LeafCost::pairs(4, 0.3)] {
                 let want = sweep_by_axis(&bin, bins, scale, leaf);
-                let got = sweep(&bin, bins, scale, |c| Vec4::new(leaf.of(c[0]), leaf.of(c[1]), leaf.of(c[2]), 0.0));
+                let got = sweep(&bin, bins, scale, leaf);
                 assert_eq!(
                     got.map(|(w, a, k)| (w.to_bits(), a, k)),
                     want.map(|(w, a, k)| (w.to_bits(), a, k)),

@@ -27,7 +27,7 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
         // nothing to hit
     } else if binary[0].count > 0 {
         out.root_leaf = Some((0, binary[0].count));
-        Tri4::push_leaf(&mut out.blocks, mesh, &order[binary[0].offset as usize..][..binary[0].count as usize]);
+        fill_blocks(&mut out.blocks, mesh, order, &[(binary[0].offset, binary[0].count)]);
         stats.leaves = 1;
         stats.max_leaf = binary[0].count as usize;
     } else {
@@ -51,36 +51,20 @@ pub(super) fn collapse(mesh: &TriangleMesh, binary: &[BinaryNode], order: &[u32]
 }
 
 /// The blocks of the `leaves` (first reference in `order`, count), in order,
-/// appended to `blocks`. With the `parallel` feature and more than one thread,
-/// runs of leaves are gathered on rayon's threads (the triangles' vertices are
-/// read in tree order, not memory order: the collapse's largest cost) and
-/// joined in order: the same blocks.
+/// appended to `blocks`; runs of leaves on rayon's threads where worth it (the
+/// triangles' vertices are read in tree order, not memory order: the
+/// collapse's largest cost), joined in order: the same blocks.
 fn fill_blocks(blocks: &mut Vec<Tri4>, mesh: &TriangleMesh, order: &[u32], leaves: &[(u32, u32)]) {
-    let push = |out: &mut Vec<Tri4>, run: &[(u32, u32)]| {
+    /// Leaves per task.
+    const RUN: usize = 256;
+    let push = |r: core::ops::Range<usize>, out: &mut Vec<Tri4>| {
+        let run = &leaves[r];
+        out.reserve(run.iter().map(|l| Tri4::blocks_of(l.1) as usize).sum());
         for &(first, count) in run {
             Tri4::push_leaf(out, mesh, &order[first as usize..][..count as usize]);
         }
     };
-    #[cfg(feature = "parallel")]
-    const RUN: usize = 256;
-    // (The size first: asking rayon starts its global pool.)
-    #[cfg(feature = "parallel")]
-    if leaves.len() > RUN && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        let parts: Vec<Vec<Tri4>> = leaves
-            .par_chunks(RUN)
-            .map(|run| {
-                let mut part = Vec::with_capacity(run.iter().map(|l| Tri4::blocks_of(l.1) as usize).sum());
-                push(&mut part, run);
-                part
-            })
-            .collect();
-        for part in &parts {
-            blocks.extend_from_slice(part);
-        }
-        return;
-    }
-    push(blocks, leaves);
+    crate::accel::in_order::gather(leaves.len(), RUN, push, blocks);
 }
 
 struct Collapser<'a, const W: usize> {

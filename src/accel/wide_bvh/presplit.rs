@@ -24,7 +24,6 @@ use alloc::vec::Vec;
 const MIN_EXCESS_RATIO: f64 = 16.0;
 
 /// Triangles per task of the parallel pre-split.
-#[cfg(feature = "parallel")]
 const CHUNK: usize = 1024;
 
 /// Most pieces per triangle.
@@ -55,8 +54,11 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
     let asked: u64 = wanted.iter().map(|&k| (k - 1) as u64).sum();
     let scale = if asked > extra as u64 { extra as f64 / asked as f64 } else { 1.0 };
     let pieces_of = |k: u32| 1 + ((k - 1) as f64 * scale) as u32;
-    // The pieces of triangles `ids`, whose wanted counts are `ks`, in order.
-    let emit = |ids: &[u32], ks: &[u32], out: &mut Vec<(Aabb, u32)>| {
+    // The pieces of the triangles `bounded[r]`, in order (at most `pieces_of`
+    // each: a piece too thin to halve stays whole).
+    let emit = |r: core::ops::Range<usize>, out: &mut Vec<(Aabb, u32)>| {
+        let (ids, ks) = (&bounded[r.clone()], &wanted[r]);
+        out.reserve(ks.iter().map(|&k| pieces_of(k) as usize).sum());
         for (&i, &k) in ids.iter().zip(ks) {
             let b = bounds[i as usize];
             let pieces = pieces_of(k);
@@ -67,25 +69,12 @@ pub(super) fn presplit(mesh: &TriangleMesh, bounded: &[u32], bounds: &[Aabb], bu
             }
         }
     };
-    // (The sizes first: asking rayon starts its global pool.)
-    #[cfg(feature = "parallel")]
-    if asked > 0 && n > CHUNK && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        // Chunks on rayon's threads, joined in order: the sequential references.
-        let parts: Vec<Vec<(Aabb, u32)>> = bounded
-            .par_chunks(CHUNK)
-            .zip(wanted.par_chunks(CHUNK))
-            .map(|(ids, ks)| {
-                // At most this many (a piece too thin to halve stays whole).
-                let mut part = Vec::with_capacity(ks.iter().map(|&k| pieces_of(k) as usize).sum());
-                emit(ids, ks, &mut part);
-                part
-            })
-            .collect();
-        return parts.concat();
+    if asked == 0 {
+        return bounded.iter().map(|&i| (bounds[i as usize], i)).collect(); // nothing to split
     }
-    let mut refs = Vec::with_capacity(n + extra.min(asked as usize));
-    emit(bounded, &wanted, &mut refs);
+    // Chunks on rayon's threads where worth it, joined in order.
+    let mut refs = Vec::new();
+    crate::accel::in_order::gather(n, CHUNK, emit, &mut refs);
     refs
 }
 
