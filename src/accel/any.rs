@@ -114,6 +114,24 @@ macro_rules! dispatch {
     };
 }
 
+/// The queries of the accelerators other than the wide BVH (the default for
+/// meshes) as calls: inlined into the dispatch, their locals gave every query
+/// a stack frame of 6 KiB with its probe and six saved registers (~20
+/// instructions per ray, measured on bunny rays that miss at the root).
+mod out_of_line {
+    use super::{Accel, Hit, Primitives, Ray};
+
+    #[inline(never)]
+    pub(super) fn intersect<A: Accel<P>, P: Primitives + ?Sized>(a: &A, prims: &P, ray: &Ray) -> Option<Hit> {
+        a.intersect(prims, ray)
+    }
+
+    #[inline(never)]
+    pub(super) fn occluded<A: Accel<P>, P: Primitives + ?Sized>(a: &A, prims: &P, ray: &Ray) -> bool {
+        a.occluded(prims, ray)
+    }
+}
+
 impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
     type Config = AccelKind;
 
@@ -136,12 +154,18 @@ impl<P: Primitives + ?Sized> Accel<P> for AnyAccel {
 
     #[inline]
     fn intersect(&self, prims: &P, ray: &Ray) -> Option<Hit> {
-        dispatch!(self, a => a.intersect(prims, ray))
+        match self {
+            AnyAccel::WideBvh(a) => a.intersect(prims, ray),
+            _ => dispatch!(self, a => out_of_line::intersect(a, prims, ray)),
+        }
     }
 
     #[inline]
     fn occluded(&self, prims: &P, ray: &Ray) -> bool {
-        dispatch!(self, a => a.occluded(prims, ray))
+        match self {
+            AnyAccel::WideBvh(a) => a.occluded(prims, ray),
+            _ => dispatch!(self, a => out_of_line::occluded(a, prims, ray)),
+        }
     }
 
     fn stats(&self) -> AccelStats {

@@ -375,6 +375,14 @@ pub(super) fn intersect(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX and POPCNT (`super::has_avx`).
         return unsafe { intersect_avx(nodes, &bvh.blocks, ray) };
     }
+    intersect_portable(bvh, ray)
+}
+
+/// [`intersect`] without the AVX copy (a single-leaf root, 4-wide nodes, or a
+/// CPU without AVX): out of line, so that the AVX path's caller keeps no stack
+/// frame for these copies' locals (20–25 instructions per ray, measured).
+#[inline(never)]
+fn intersect_portable(bvh: &WideBvh, ray: &Ray) -> Option<RawHit> {
     if let Some((first, count)) = bvh.root_leaf {
         let mut w = WatertightRay::new(ray)?;
         let mut best = None;
@@ -564,6 +572,12 @@ pub(super) fn occluded(bvh: &WideBvh, ray: &Ray) -> bool {
         // SAFETY: `bvh.avx` is set only where the CPU has AVX and POPCNT (`super::has_avx`).
         return unsafe { occluded_avx(nodes, &bvh.blocks, ray) };
     }
+    occluded_portable(bvh, ray)
+}
+
+/// [`occluded`] without the AVX copy, out of line as [`intersect_portable`].
+#[inline(never)]
+fn occluded_portable(bvh: &WideBvh, ray: &Ray) -> bool {
     if let Some((first, count)) = bvh.root_leaf {
         let Some(mut w) = WatertightRay::new(ray) else { return false };
         return any_hit::<false>(&bvh.blocks, first, count, &mut w);
