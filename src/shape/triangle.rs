@@ -13,7 +13,7 @@ use super::Shape;
 use super::box_clamp::{box_interval, clamp_into};
 use crate::numeric::Real;
 use crate::{Aabb, Hit, Ray};
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec3, Vec4};
 
 /// A ray's axis permutation (kx, ky, kz) in the watertight test: kz the axis of
 /// the direction's largest component, kx, ky the others in the order that keeps
@@ -424,8 +424,14 @@ impl WatertightRay {
 fn plane_t_at_most(t_min: f32, e: [f32; 3], ts: f32, det: f32, v: [[f32; 3]; 4]) -> bool {
     /// Half the least f32 subnormal: the absolute error of an underflowed product.
     const UNDER: f64 = 7.006_492_321_624_085e-46;
-    let max = |w: [f32; 3]| w[0].abs().max(w[1].abs()).max(w[2].abs()) as f64;
-    let (x, y, z, zu, em) = (max(v[0]), max(v[1]), max(v[2]), max(v[3]), max(e));
+    // The four rows' largest magnitudes in the lanes of one vector (a third of
+    // the instructions of twelve scalar abs/max, measured). Lane maxima equal
+    // the scalar ones: no value here is NaN (the caller's det and ts are
+    // finite, and a NaN or infinite sheared coordinate or depth would have
+    // made one of them NaN or infinite).
+    let column = |j: usize| Vec4::new(v[0][j], v[1][j], v[2][j], v[3][j]).abs();
+    let [x, y, z, zu] = column(0).max(column(1)).max(column(2)).to_array().map(f64::from);
+    let em = e[0].abs().max(e[1].abs()).max(e[2].abs()) as f64;
     let g = |n: i32| crate::numeric::gamma(n) as f64;
     let dx = g(6) * (x + 2.0 * zu) + UNDER;
     let dy = g(6) * (y + 2.0 * zu) + UNDER;
