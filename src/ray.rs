@@ -1,6 +1,6 @@
 //! The ray: R(t) = origin + t·dir for t in the open interval (t_min, t_max).
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 /// A ray with a parametric interval. `dir` need not be unit length: `t` is measured
 /// in units of `dir`, exactly as in the ray file format (design.md), so a transform
@@ -67,16 +67,16 @@ impl Ray {
     /// for a ray that is not (the non-finite input policy).
     #[inline]
     pub fn is_valid(&self) -> bool {
-        // On the bits, without a branch per component (38 instructions as six
-        // `is_finite` and three comparisons with 0, measured; about half this):
-        // a float is finite where its exponent field is not all ones, and ±0
-        // where all but its sign bit are 0. t_min < t_max fails for a NaN t_min.
-        const EXP: u32 = 0x7f80_0000;
-        let (o, d) = (self.origin, self.dir);
-        let exp = |x: f32| x.to_bits() & EXP;
-        let largest = exp(o.x).max(exp(o.y)).max(exp(o.z)).max(exp(d.x)).max(exp(d.y)).max(exp(d.z));
-        let magnitude = |x: f32| x.to_bits() << 1;
-        largest != EXP && (magnitude(d.x) | magnitude(d.y) | magnitude(d.z)) != 0 && self.t_min < self.t_max
+        // In the lanes of two vectors, the record's two halves (one load each):
+        // 38 instructions as six `is_finite` and three comparisons with 0,
+        // measured, about half this. |x| < ∞ is false for ±∞ and NaN; t_min
+        // (may be −∞) and t_max (may be +∞) are masked out of it, and
+        // t_min < t_max fails for a NaN t_min.
+        let lo = Vec4::new(self.origin.x, self.origin.y, self.origin.z, self.t_min);
+        let hi = Vec4::new(self.dir.x, self.dir.y, self.dir.z, self.t_max);
+        let finite = (lo.abs().cmplt(Vec4::INFINITY) & hi.abs().cmplt(Vec4::INFINITY)).bitmask();
+        let non_zero = hi.cmpne(Vec4::ZERO).bitmask();
+        finite & 0b111 == 0b111 && non_zero & 0b111 != 0 && self.t_min < self.t_max
     }
 }
 
