@@ -6,6 +6,7 @@
 
 mod accuracy;
 mod bench;
+mod compare;
 mod demo;
 #[cfg(feature = "embree")]
 mod embree;
@@ -46,6 +47,9 @@ enum Command {
     /// Score any engine (a command reading an OBJ and a ray file, writing a hit
     /// file) on adversarial suites with f64 reference answers; exit 1 on a defect.
     Verify(verify::VerifyArgs),
+    /// Compare engines' answers to one ray file ray by ray, and judge the rays on
+    /// which they disagree by the f64 reference (who is wrong, not only how often).
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +62,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::SoftShadows(args) => soft_shadows::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Verify(args) => match verify::run(&args) {
             Ok(true) => return ExitCode::from(verify::EXIT_DEFECTS),
             other => other.map(|_| ()),

@@ -1,0 +1,298 @@
+//! `lancer compare MESH RAYS [NAME=]FILE... [--query closest|occluded] [--judge N]
+//! [--list K] [--json]`
+//!
+//! Compares the answers of several engines (hit files, or occlusion files) to one
+//! ray file, ray by ray, and judges the rays on which they disagree by the f64
+//! reference of `lancer verify` (`Suite::from_rays`: every triangle's reference
+//! with error bounds; rays within the f32 blur of an open edge, or that the
+//! reference cannot decide, are too close to call and not scored). This is how the
+//! disagreements with Embree are reported (issue 4): who is wrong on each, not
+//! only how many.
+//!
+//! Two closest hits disagree when one is a hit and the other not, or when their t
+//! differ by more than 10⁻⁴ of max(1, |t|) (the rule of `etrace cmp`); the same t
+//! on another triangle is counted apart, not judged (an equally close hit). Two
+//! occlusion answers disagree when they differ.
+//!
+//! Output: a summary and one row per engine (judged rays scored, false hits, false
+//! misses, hits on the wrong surface, t error in f32 ulps at the reference
+//! surface), or one JSON line with `--json`. Exit status 0, or 2 on bad input.
+
+use crate::error::CliError;
+use clap::{Args, ValueEnum};
+use lancer::io::{HitRecord, decode_hits, decode_occlusion, load_obj, read_input, read_rays};
+use lancer::testkit::suite::{Suite, SuiteScore, score_closest, score_occluded};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The relative t difference beyond which two hits disagree (`etrace cmp`'s).
+const T_TOLERANCE: f32 = 1e-4;
+
+/// Arguments of `lancer compare`.
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The mesh the engines traced (.obj).
+    mesh: PathBuf,
+    /// The ray file they traced.
+    rays: PathBuf,
+    /// Two or more answer files, each `NAME=PATH` or `PATH` (named by its file
+    /// name): hit files for `--query closest`, occlusion files for `occluded`.
+    #[arg(required = true, num_args = 2..)]
+    answers: Vec<String>,
+    /// Which query the files answer.
+    #[arg(long, value_enum, default_value_t = QueryArg::Closest)]
+    query: QueryArg,
+    /// Judge at most this many disagreeing rays (the first ones): each reference
+    /// is a pass over every triangle.
+    #[arg(long, default_value_t = 50_000)]
+    judge: usize,
+    /// Also print the first K judged rays: each engine's answer and the reference.
+    #[arg(long, default_value_t = 0)]
+    list: usize,
+    /// Print one JSON line instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum QueryArg {
+    Closest,
+    Occluded,
+}
+
+/// One engine's answers to every ray.
+enum Answers {
+    Closest(Vec<HitRecord>),
+    Occluded(Vec<bool>),
+}
+
+/// Whether two closest hits disagree: hit against miss, or t beyond the tolerance.
+fn hits_disagree(a: &HitRecord, b: &HitRecord) -> bool {
+    if a.is_hit() != b.is_hit() {
+        return true;
+    }
+    a.is_hit() && (a.t - b.t).abs() > T_TOLERANCE * a.t.abs().max(b.t.abs()).max(1.0)
+}
+
+/// Counts of the comparison, before judging.
+#[derive(Default)]
+struct Tally {
+    /// Rays on which some pair of engines disagrees (indices).
+    disagreeing: Vec<usize>,
+    /// Of those, the rays with a hit against a miss.
+    hit_miss: usize,
+    /// Rays where all agree but some pair names another triangle at the same t.
+    other_prim: usize,
+}
+
+fn tally(answers: &[(String, Answers)], n: usize) -> Tally {
+    let mut t = Tally::default();
+    for i in 0..n {
+        let (mut differ, mut hit_miss, mut other_prim) = (false, false, false);
+        for (j, (_, a)) in answers.iter().enumerate() {
+            for (_, b) in &answers[j + 1..] {
+                match (a, b) {
+                    (Answers::Closest(a), Answers::Closest(b)) => {
+                        let (a, b) = (&a[i], &b[i]);
+                        differ |= hits_disagree(a, b);
+                        hit_miss |= a.is_hit() != b.is_hit();
+                        other_prim |= a.is_hit() && b.is_hit() && a.prim != b.prim;
+                    }
+                    (Answers::Occluded(a), Answers::Occluded(b)) => {
+                        differ |= a[i] != b[i];
+                        hit_miss |= a[i] != b[i];
+                    }
+                    _ => unreachable!("all answers are of one query"),
+                }
+            }
+        }
+        if differ {
+            t.disagreeing.push(i);
+            t.hit_miss += usize::from(hit_miss);
+        } else if other_prim {
+            t.other_prim += 1;
+        }
+    }
+    t
+}
+
+/// `NAME=PATH` or `PATH` (named by its file name).
+fn name_and_path(arg: &str) -> (String, PathBuf) {
+    match arg.split_once('=') {
+        Some((name, path)) if !name.is_empty() && !path.is_empty() => (name.to_string(), PathBuf::from(path)),
+        _ => {
+            let p = PathBuf::from(arg);
+            let name = p.file_name().map_or_else(|| arg.to_string(), |f| f.to_string_lossy().into_owned());
+            (name, p)
+        }
+    }
+}
+
+fn read_answers(path: &Path, query: QueryArg, n: usize) -> Result<Answers, CliError> {
+    let bytes = read_input(path)?;
+    let answers = match query {
+        QueryArg::Closest => {
+            let hits = decode_hits(&bytes)
+                .ok_or_else(|| CliError::file(path, "not a hit file (length not a multiple of 16 bytes)"))?;
+            Answers::Closest(hits)
+        }
+        QueryArg::Occluded => Answers::Occluded(decode_occlusion(&bytes)),
+    };
+    let len = match &answers {
+        Answers::Closest(h) => h.len(),
+        Answers::Occluded(o) => o.len(),
+    };
+    if len != n {
+        return Err(CliError::file(path, format!("{len} answers for {n} rays")));
+    }
+    Ok(answers)
+}
+
+/// Runs `lancer compare`.
+pub fn run(args: &CompareArgs) -> Result<(), CliError> {
+    let mesh = load_obj(&args.mesh)?;
+    let rays = read_rays(&args.rays)?;
+    let answers = args
+        .answers
+        .iter()
+        .map(|a| {
+            let (name, path) = name_and_path(a);
+            Ok((name, read_answers(&path, args.query, rays.len())?))
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
+    let t = tally(&answers, rays.len());
+    let judged: Vec<usize> = t.disagreeing.iter().copied().take(args.judge).collect();
+    let judged_rays: Vec<lancer::Ray> = judged.iter().map(|&i| rays[i]).collect();
+    let suite = Suite::from_rays("disagreements", "the rays on which the engines disagree", mesh, &judged_rays);
+    let scores: Vec<(&str, SuiteScore)> = answers
+        .iter()
+        .map(|(name, a)| {
+            let s = match a {
+                Answers::Closest(h) => score_closest(&suite, &judged.iter().map(|&i| h[i]).collect::<Vec<_>>(), &[]),
+                Answers::Occluded(o) => score_occluded(&suite, &judged.iter().map(|&i| o[i]).collect::<Vec<_>>(), &[]),
+            };
+            (name.as_str(), s)
+        })
+        .collect();
+    if args.json {
+        println!("{}", json(args, rays.len(), &t, &suite, &scores));
+    } else {
+        print!("{}", table(args, rays.len(), &t, &suite, &scores));
+        if args.list > 0 {
+            print!("{}", listing(&answers, &judged, &suite, args.list));
+        }
+    }
+    Ok(())
+}
+
+fn query_name(q: QueryArg) -> &'static str {
+    match q {
+        QueryArg::Closest => "closest",
+        QueryArg::Occluded => "occluded",
+    }
+}
+
+fn percent(part: usize, whole: usize) -> f64 {
+    if whole == 0 { 100.0 } else { 100.0 * part as f64 / whole as f64 }
+}
+
+fn table(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str, SuiteScore)]) -> String {
+    let mut s = String::new();
+    let d = t.disagreeing.len();
+    let _ =
+        writeln!(s, "{} on {}: {n} rays, query {}", args.rays.display(), args.mesh.display(), query_name(args.query));
+    let _ = writeln!(s, "agree on {} ({:.4}%)", n - d, percent(n - d, n));
+    if args.query == QueryArg::Closest {
+        let _ = writeln!(s, "  of them {} with another triangle at the same t", t.other_prim);
+        let _ =
+            writeln!(s, "disagree on {d}: {} hit against miss, {} t beyond 1e-4 relative", t.hit_miss, d - t.hit_miss);
+    } else {
+        let _ = writeln!(s, "disagree on {d}");
+    }
+    let unscored = suite.rays.len() - suite.scored();
+    let _ = writeln!(
+        s,
+        "judged {} by the f64 reference{}: {} too close to call, {} scored",
+        suite.rays.len(),
+        if suite.rays.len() < d { format!(" (the first; --judge {})", args.judge) } else { String::new() },
+        unscored,
+        suite.scored()
+    );
+    let _ = writeln!(
+        s,
+        "\n| engine | scored | right | false hits | false misses | wrong hits | t p99 (ulps) | t max (ulps) |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    let f = |x: Option<f64>| x.map_or_else(|| "–".to_string(), |v| format!("{v:.1}"));
+    for (name, c) in scores {
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {} | {} | {} | {} | {} | {} |",
+            c.scored,
+            c.scored as u64 - c.defects(),
+            c.false_hits,
+            c.false_misses,
+            c.wrong_hits,
+            f(c.p99_ulps),
+            f(c.max_ulps)
+        );
+    }
+    s
+}
+
+/// The first `k` judged rays: index, each engine's answer, the reference.
+fn listing(answers: &[(String, Answers)], judged: &[usize], suite: &Suite, k: usize) -> String {
+    let mut s = String::from("\n");
+    for (j, &i) in judged.iter().enumerate().take(k) {
+        let e = &suite.expected[j];
+        let r = e.reference.reference;
+        let _ = write!(s, "ray {i}: reference {:?} t {} prim {:?};", r.verdict, r.t, e.reference.prim);
+        for (name, a) in answers {
+            match a {
+                Answers::Closest(h) if h[i].is_hit() => {
+                    let _ = write!(s, " {name} t {} prim {};", h[i].t, h[i].prim);
+                }
+                Answers::Closest(_) => {
+                    let _ = write!(s, " {name} miss;");
+                }
+                Answers::Occluded(o) => {
+                    let _ = write!(s, " {name} {};", if o[i] { "occluded" } else { "not occluded" });
+                }
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn json(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str, SuiteScore)]) -> serde_json::Value {
+    let engines: Vec<serde_json::Value> = scores
+        .iter()
+        .map(|(name, c)| {
+            serde_json::json!({
+                "engine": name,
+                "scored": c.scored,
+                "false_hits": c.false_hits,
+                "false_misses": c.false_misses,
+                "wrong_hits": c.wrong_hits,
+                "defects": c.defects(),
+                "p99_ulps": c.p99_ulps,
+                "max_ulps": c.max_ulps,
+                "first_defect": c.first_defect,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "mesh": args.mesh.display().to_string(),
+        "rays_file": args.rays.display().to_string(),
+        "query": query_name(args.query),
+        "rays": n,
+        "agree": n - t.disagreeing.len(),
+        "disagree": t.disagreeing.len(),
+        "hit_miss": t.hit_miss,
+        "same_t_other_prim": t.other_prim,
+        "judged": suite.rays.len(),
+        "too_close": suite.rays.len() - suite.scored(),
+        "engines": engines,
+    })
+}
