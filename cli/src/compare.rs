@@ -66,12 +66,17 @@ enum Answers {
     Occluded(Vec<bool>),
 }
 
-/// Whether two closest hits disagree: hit against miss, or t beyond the tolerance.
+/// Whether two closest hits disagree: hit against miss, or t beyond the
+/// tolerance. A hit whose t is not finite disagrees with every answer (it would
+/// compare equal to nothing, or to anything), so that it is judged.
 fn hits_disagree(a: &HitRecord, b: &HitRecord) -> bool {
     if a.is_hit() != b.is_hit() {
         return true;
     }
-    a.is_hit() && (a.t - b.t).abs() > T_TOLERANCE * a.t.abs().max(b.t.abs()).max(1.0)
+    if !a.is_hit() {
+        return false;
+    }
+    !(a.t.is_finite() && b.t.is_finite()) || (a.t - b.t).abs() > T_TOLERANCE * a.t.abs().max(b.t.abs()).max(1.0)
 }
 
 /// Counts of the comparison, before judging.
@@ -116,9 +121,11 @@ fn tally(answers: &[(String, Answers)], n: usize) -> Tally {
     t
 }
 
-/// `NAME=PATH` or `PATH` (named by its file name).
+/// `NAME=PATH` or `PATH` (named by its file name); an existing file whose name
+/// holds `=` is a path.
 fn name_and_path(arg: &str) -> (String, PathBuf) {
-    match arg.split_once('=') {
+    let split = if Path::new(arg).exists() { None } else { arg.split_once('=') };
+    match split {
         Some((name, path)) if !name.is_empty() && !path.is_empty() => (name.to_string(), PathBuf::from(path)),
         _ => {
             let p = PathBuf::from(arg);
@@ -128,7 +135,7 @@ fn name_and_path(arg: &str) -> (String, PathBuf) {
     }
 }
 
-fn read_answers(path: &Path, query: QueryArg, n: usize) -> Result<Answers, CliError> {
+fn read_answers(path: &Path, query: QueryArg, n: usize, triangles: usize) -> Result<Answers, CliError> {
     let bytes = read_input(path)?;
     let answers = match query {
         QueryArg::Closest => {
@@ -143,7 +150,18 @@ fn read_answers(path: &Path, query: QueryArg, n: usize) -> Result<Answers, CliEr
         Answers::Occluded(o) => o.len(),
     };
     if len != n {
-        return Err(CliError::file(path, format!("{len} answers for {n} rays")));
+        // A file of the other query has 16 times (or a 16th of) the length.
+        let hint = match query {
+            QueryArg::Occluded if len == 16 * n => " (a hit file? it is read with --query closest)",
+            QueryArg::Closest if 16 * len == n => " (an occlusion file? it is read with --query occluded)",
+            _ => "",
+        };
+        return Err(CliError::file(path, format!("{len} answers for {n} rays{hint}")));
+    }
+    if let Answers::Closest(hits) = &answers
+        && let Some((i, h)) = hits.iter().enumerate().find(|(_, h)| h.is_hit() && h.prim as usize >= triangles)
+    {
+        return Err(CliError::file(path, format!("ray {i}: a hit on triangle {} of {triangles}", h.prim)));
     }
     Ok(answers)
 }
@@ -157,7 +175,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         .iter()
         .map(|a| {
             let (name, path) = name_and_path(a);
-            Ok((name, read_answers(&path, args.query, rays.len())?))
+            Ok((name, read_answers(&path, args.query, rays.len(), mesh.triangle_count())?))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
     let t = tally(&answers, rays.len());
@@ -175,9 +193,9 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         })
         .collect();
     if args.json {
-        println!("{}", json(args, rays.len(), &t, &suite, &scores));
+        println!("{}", json(args, rays.len(), &t, &judged, &scores));
     } else {
-        print!("{}", table(args, rays.len(), &t, &suite, &scores));
+        print!("{}", table(args, rays.len(), &t, &judged, &scores));
         if args.list > 0 {
             print!("{}", listing(&answers, &judged, &suite, args.list));
         }
@@ -192,50 +210,69 @@ fn query_name(q: QueryArg) -> &'static str {
     }
 }
 
+/// `part` of `whole` in percent, rounded down to 10⁻⁴ (so that one ray in
+/// millions does not print as 100%).
 fn percent(part: usize, whole: usize) -> f64 {
-    if whole == 0 { 100.0 } else { 100.0 * part as f64 / whole as f64 }
+    if whole == 0 { 100.0 } else { (1e6 * part as f64 / whole as f64).floor() / 1e4 }
 }
 
-fn table(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str, SuiteScore)]) -> String {
+/// Judged rays that the reference decides for the query (the same for every
+/// engine: it depends on the rays only).
+fn decided(scores: &[(&str, SuiteScore)]) -> usize {
+    scores.first().map_or(0, |(_, c)| c.scored)
+}
+
+/// The first defect, its ray named by its index in the ray file.
+fn first_defect(c: &SuiteScore, judged: &[usize]) -> Option<String> {
+    let (d, k) = (c.first_defect.as_ref()?, c.first_defect_ray?);
+    Some(d.replacen(&format!(": ray {k} "), &format!(": ray {} ", judged[k]), 1))
+}
+
+fn table(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&str, SuiteScore)]) -> String {
     let mut s = String::new();
     let d = t.disagreeing.len();
     let _ =
         writeln!(s, "{} on {}: {n} rays, query {}", args.rays.display(), args.mesh.display(), query_name(args.query));
     let _ = writeln!(s, "agree on {} ({:.4}%)", n - d, percent(n - d, n));
-    if args.query == QueryArg::Closest {
+    let closest = args.query == QueryArg::Closest;
+    if closest {
         let _ = writeln!(s, "  of them {} with another triangle at the same t", t.other_prim);
         let _ =
             writeln!(s, "disagree on {d}: {} hit against miss, {} t beyond 1e-4 relative", t.hit_miss, d - t.hit_miss);
     } else {
         let _ = writeln!(s, "disagree on {d}");
     }
-    let unscored = suite.rays.len() - suite.scored();
+    let scored = decided(scores);
     let _ = writeln!(
         s,
-        "judged {} by the f64 reference{}: {} too close to call, {} scored",
-        suite.rays.len(),
-        if suite.rays.len() < d { format!(" (the first; --judge {})", args.judge) } else { String::new() },
-        unscored,
-        suite.scored()
+        "judged {} by the f64 reference{}: {} too close to call, {scored} scored",
+        judged.len(),
+        if judged.len() < d { format!(" (the first; --judge {})", args.judge) } else { String::new() },
+        judged.len() - scored,
     );
-    let _ = writeln!(
-        s,
-        "\n| engine | scored | right | false hits | false misses | wrong hits | t p99 (ulps) | t max (ulps) |"
-    );
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
-    let f = |x: Option<f64>| x.map_or_else(|| "–".to_string(), |v| format!("{v:.1}"));
-    for (name, c) in scores {
+    if closest {
         let _ = writeln!(
             s,
-            "| {name} | {} | {} | {} | {} | {} | {} | {} |",
-            c.scored,
-            c.scored as u64 - c.defects(),
-            c.false_hits,
-            c.false_misses,
-            c.wrong_hits,
-            f(c.p99_ulps),
-            f(c.max_ulps)
+            "\n| engine | scored | right | false hits | false misses | wrong hits | t p99 (ulps) | t max (ulps) |"
         );
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    } else {
+        let _ = writeln!(s, "\n| engine | scored | right | false hits | false misses |");
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    }
+    let f = |x: Option<f64>| x.map_or_else(|| "–".to_string(), |v| format!("{v:.1}"));
+    for (name, c) in scores {
+        let right = (c.scored as u64).saturating_sub(c.defects());
+        let _ = write!(s, "| {name} | {} | {right} | {} | {} |", c.scored, c.false_hits, c.false_misses);
+        if closest {
+            let _ = write!(s, " {} | {} | {} |", c.wrong_hits, f(c.p99_ulps), f(c.max_ulps));
+        }
+        s.push('\n');
+    }
+    for (name, c) in scores {
+        if let Some(d) = first_defect(c, judged) {
+            let _ = writeln!(s, "- {name}: first defect: {d}");
+        }
     }
     s
 }
@@ -265,7 +302,7 @@ fn listing(answers: &[(String, Answers)], judged: &[usize], suite: &Suite, k: us
     s
 }
 
-fn json(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str, SuiteScore)]) -> serde_json::Value {
+fn json(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&str, SuiteScore)]) -> serde_json::Value {
     let engines: Vec<serde_json::Value> = scores
         .iter()
         .map(|(name, c)| {
@@ -278,7 +315,8 @@ fn json(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str,
                 "defects": c.defects(),
                 "p99_ulps": c.p99_ulps,
                 "max_ulps": c.max_ulps,
-                "first_defect": c.first_defect,
+                "first_defect": first_defect(c, judged),
+                "first_defect_ray": c.first_defect_ray.map(|k| judged[k]),
             })
         })
         .collect();
@@ -291,8 +329,8 @@ fn json(args: &CompareArgs, n: usize, t: &Tally, suite: &Suite, scores: &[(&str,
         "disagree": t.disagreeing.len(),
         "hit_miss": t.hit_miss,
         "same_t_other_prim": t.other_prim,
-        "judged": suite.rays.len(),
-        "too_close": suite.rays.len() - suite.scored(),
+        "judged": judged.len(),
+        "too_close": judged.len() - decided(scores),
         "engines": engines,
     })
 }

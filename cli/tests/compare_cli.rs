@@ -107,3 +107,70 @@ fn a_file_of_the_wrong_length_is_named() {
     let out = lancer(&["compare", &mesh, &rays, &a.display().to_string()]);
     assert_eq!(out.status.code(), Some(2), "one file is refused");
 }
+
+/// The reviewer's case: a ray through the square's open edge (too close to call
+/// for the closest hit) that certainly hits a large triangle below it. For the
+/// occlusion query it is decided (occluded), and a "not occluded" is a defect of
+/// a scored ray, not one of an unscored ray (which printed 2⁶⁴ − 1 as "right").
+#[test]
+fn an_occlusion_decided_below_an_undecided_edge_is_scored() {
+    let d = dir("edge");
+    let mesh = d.join("two.obj");
+    std::fs::write(
+        &mesh,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -5 -5 -1\nv 5 -5 -1\nv 0 5 -1\nf 1 2 3\nf 1 3 4\nf 5 6 7\n",
+    )
+    .unwrap();
+    let rays = d.join("edge.rays");
+    std::fs::write(&rays, encode_rays(&[Ray::new(Vec3::new(1.0, 0.5, 2.0), -Vec3::Z)])).unwrap();
+    let (yes, no) = (d.join("yes.occ"), d.join("no.occ"));
+    std::fs::write(&yes, encode_occlusion(&[true])).unwrap();
+    std::fs::write(&no, encode_occlusion(&[false])).unwrap();
+    let (mesh, rays) = (mesh.display().to_string(), rays.display().to_string());
+    let args = ["compare", &mesh, &rays, &yes.display().to_string(), &no.display().to_string(), "--query", "occluded"];
+    let out = lancer(&[&args[..], &["--json"]].concat());
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((j["judged"].as_u64(), j["too_close"].as_u64()), (Some(1), Some(0)), "{j}");
+    assert_eq!((j["engines"][0]["scored"].as_u64(), j["engines"][0]["defects"].as_u64()), (Some(1), Some(0)), "{j}");
+    assert_eq!(j["engines"][1]["false_misses"].as_u64(), Some(1), "{j}");
+    let text = String::from_utf8_lossy(&lancer(&args).stdout).into_owned();
+    assert!(text.contains("| no.occ | 1 | 0 | 0 | 1 |"), "{text}");
+}
+
+#[test]
+fn a_non_finite_t_disagrees_and_defects_name_the_ray_of_the_file() {
+    let d = dir("nan");
+    let (mesh, rays) = scene(&d);
+    let right = [hit(2.0, 0), HitRecord::MISS, hit(2.0, 1), hit(2.0, 0), hit(2.0, 1)];
+    let odd = [hit(2.0, 0), HitRecord::MISS, hit(f32::NAN, 1), hit(2.0, 0), hit(f32::INFINITY, 1)];
+    let (a, b) = (d.join("right.hits"), d.join("odd=t.hits"));
+    std::fs::write(&a, encode_hits(&right)).unwrap();
+    std::fs::write(&b, encode_hits(&odd)).unwrap();
+    // An existing file whose name holds `=` is a path, not NAME=PATH.
+    let out = lancer(&["compare", &mesh, &rays, &a.display().to_string(), &b.display().to_string(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((j["disagree"].as_u64(), j["hit_miss"].as_u64()), (Some(2), Some(0)), "{j}");
+    let odd = &j["engines"][1];
+    assert_eq!((odd["engine"].as_str(), odd["wrong_hits"].as_u64()), (Some("odd=t.hits"), Some(2)), "{j}");
+    assert_eq!(odd["first_defect_ray"].as_u64(), Some(2), "{j}");
+    assert!(odd["first_defect"].as_str().unwrap().contains(": ray 2 "), "{j}");
+}
+
+#[test]
+fn a_hit_on_a_triangle_the_mesh_does_not_have_is_refused() {
+    let d = dir("prim");
+    let (mesh, rays) = scene(&d);
+    let (a, b) = (d.join("a.hits"), d.join("b.hits"));
+    std::fs::write(&a, encode_hits(&[HitRecord::MISS; 5])).unwrap();
+    std::fs::write(&b, encode_hits(&[HitRecord::MISS, HitRecord::MISS, HitRecord::MISS, hit(2.0, 7), HitRecord::MISS]))
+        .unwrap();
+    let out = lancer(&["compare", &mesh, &rays, &a.display().to_string(), &b.display().to_string()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("b.hits") && err.contains("ray 3: a hit on triangle 7 of 2"), "{err}");
+    // A hit file read as occlusion answers: the length says which it is.
+    let out =
+        lancer(&["compare", &mesh, &rays, &a.display().to_string(), &b.display().to_string(), "--query", "occluded"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("a hit file?"), "{}", String::from_utf8_lossy(&out.stderr));
+}

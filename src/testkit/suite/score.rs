@@ -17,7 +17,9 @@ pub struct SuiteScore {
     pub suite: &'static str,
     /// Rays in it.
     pub rays: usize,
-    /// Rays the reference decides (the rest are too close to call).
+    /// Rays the reference decides for the query scored (the rest are too close to
+    /// call): for occlusion, also a ray whose closest hit is undecided but some
+    /// hit is certain ([`super::Expected::occluded`]).
     pub scored: usize,
     /// Closed meshes: a certain crossing answered by a miss (closest: or by a hit
     /// beyond the crossing, by more than the f32 allowance, on another triangle).
@@ -45,6 +47,8 @@ pub struct SuiteScore {
     pub lancer_disagreements: u64,
     /// The first defect, described.
     pub first_defect: Option<String>,
+    /// The index in the suite of the ray of [`first_defect`](Self::first_defect).
+    pub first_defect_ray: Option<usize>,
 }
 
 impl SuiteScore {
@@ -53,11 +57,16 @@ impl SuiteScore {
         self.leaks.unwrap_or(0) + self.false_misses + self.false_hits + self.wrong_hits + self.self_hits.unwrap_or(0)
     }
 
-    fn new(suite: &Suite) -> SuiteScore {
+    fn new(suite: &Suite, occluded: bool) -> SuiteScore {
+        let scored = if occluded {
+            suite.expected.iter().filter(|e| e.occluded() != Verdict::TooClose).count()
+        } else {
+            suite.scored()
+        };
         SuiteScore {
             suite: suite.name,
             rays: suite.rays.len(),
-            scored: suite.scored(),
+            scored,
             leaks: suite.closed.then_some(0),
             false_misses: 0,
             false_hits: 0,
@@ -67,11 +76,13 @@ impl SuiteScore {
             max_ulps: None,
             lancer_disagreements: 0,
             first_defect: None,
+            first_defect_ray: None,
         }
     }
 
     fn defect(&mut self, what: &str, k: usize, suite: &Suite, got: impl core::fmt::Debug) {
         if self.first_defect.is_none() {
+            self.first_defect_ray = Some(k);
             let e = &suite.expected[k];
             self.first_defect = Some(format!(
                 "{what}: ray {k} {:?}: engine {got:?}, reference {:?} t {} (prim {:?})",
@@ -84,7 +95,7 @@ impl SuiteScore {
 /// Scores closest-hit answers `hits` (one per ray) against the suite's reference;
 /// `lancer` is lancer's own answer for the disagreement count.
 pub fn score_closest(suite: &Suite, hits: &[HitRecord], lancer: &[HitRecord]) -> SuiteScore {
-    let mut s = SuiteScore::new(suite);
+    let mut s = SuiteScore::new(suite, false);
     let mut errors = Vec::new();
     for (k, (e, h)) in suite.expected.iter().zip(hits).enumerate() {
         if let Some(l) = lancer.get(k)
@@ -155,7 +166,7 @@ pub fn score_closest(suite: &Suite, hits: &[HitRecord], lancer: &[HitRecord]) ->
 
 /// Scores occlusion answers against the suite's reference ([`super::Expected::occluded`]).
 pub fn score_occluded(suite: &Suite, occluded: &[bool], lancer: &[bool]) -> SuiteScore {
-    let mut s = SuiteScore::new(suite);
+    let mut s = SuiteScore::new(suite, true);
     for (k, (e, &o)) in suite.expected.iter().zip(occluded).enumerate() {
         if lancer.get(k).is_some_and(|&l| l != o) {
             s.lancer_disagreements += 1;
