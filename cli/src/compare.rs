@@ -42,8 +42,8 @@ pub struct CompareArgs {
     /// Which query the files answer.
     #[arg(long, value_enum, default_value_t = QueryArg::Closest)]
     query: QueryArg,
-    /// Judge at most this many disagreeing rays (the first ones): each reference
-    /// is a pass over every triangle.
+    /// Judge at most this many disagreeing rays (evenly spaced over the file when
+    /// there are more): each reference is a pass over every triangle.
     #[arg(long, default_value_t = 50_000)]
     judge: usize,
     /// Also print the first K judged rays: each engine's answer and the reference.
@@ -121,6 +121,15 @@ fn tally(answers: &[(String, Answers)], n: usize) -> Tally {
     t
 }
 
+/// At most `k` of `all`, evenly spaced (the middle of each of k equal runs), in
+/// order: a judged subset that is not only the start of the file.
+fn sample(all: &[usize], k: usize) -> Vec<usize> {
+    if all.len() <= k {
+        return all.to_vec();
+    }
+    (0..k).map(|j| all[(2 * j + 1) * all.len() / (2 * k)]).collect()
+}
+
 /// `NAME=PATH` or `PATH` (named by its file name); an existing file whose name
 /// holds `=` is a path.
 fn name_and_path(arg: &str) -> (String, PathBuf) {
@@ -179,7 +188,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         })
         .collect::<Result<Vec<_>, CliError>>()?;
     let t = tally(&answers, rays.len());
-    let judged: Vec<usize> = t.disagreeing.iter().copied().take(args.judge).collect();
+    let judged = sample(&t.disagreeing, args.judge);
     let judged_rays: Vec<lancer::Ray> = judged.iter().map(|&i| rays[i]).collect();
     let suite = Suite::from_rays("disagreements", "the rays on which the engines disagree", mesh, &judged_rays);
     let scores: Vec<(&str, SuiteScore)> = answers
@@ -247,7 +256,7 @@ fn table(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&
         s,
         "judged {} by the f64 reference{}: {} too close to call, {scored} scored",
         judged.len(),
-        if judged.len() < d { format!(" (the first; --judge {})", args.judge) } else { String::new() },
+        if judged.len() < d { format!(" (evenly spaced; --judge {})", args.judge) } else { String::new() },
         judged.len() - scored,
     );
     if closest {

@@ -174,3 +174,30 @@ fn a_hit_on_a_triangle_the_mesh_does_not_have_is_refused() {
         lancer(&["compare", &mesh, &rays, &a.display().to_string(), &b.display().to_string(), "--query", "occluded"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("a hit file?"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// With more disagreements than `--judge`, an evenly spaced sample is judged (of
+/// rays 1, 2, 3: the middles of two equal runs, rays 1 and 3), not the first ones.
+#[test]
+fn a_capped_judgement_samples_the_whole_file() {
+    let d = dir("judge");
+    let (mesh, rays) = scene(&d);
+    let right = [hit(2.0, 0), HitRecord::MISS, hit(2.0, 1), hit(2.0, 0), hit(2.0, 1)];
+    let wrong = [hit(2.0, 0), hit(1.0, 0), HitRecord::MISS, hit(1.8, 0), hit(2.0, 1)];
+    let (a, b) = (d.join("right.hits"), d.join("wrong.hits"));
+    std::fs::write(&a, encode_hits(&right)).unwrap();
+    std::fs::write(&b, encode_hits(&wrong)).unwrap();
+    let out = lancer(&[
+        "compare",
+        &mesh,
+        &rays,
+        &a.display().to_string(),
+        &b.display().to_string(),
+        "--judge",
+        "2",
+        "--list",
+        "5",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("judged 2 by the f64 reference (evenly spaced; --judge 2)"), "{text}");
+    assert!(text.contains("\nray 1:") && text.contains("\nray 3:") && !text.contains("\nray 2:"), "{text}");
+}
