@@ -68,8 +68,9 @@ impl Ray {
     #[inline]
     pub fn is_valid(&self) -> bool {
         // In the lanes of two vectors, the record's two halves (one load each):
-        // 38 instructions as six `is_finite` and three comparisons with 0,
-        // measured, about half this. |x| < ∞ is false for ±∞ and NaN; t_min
+        // six `is_finite` and three comparisons with 0 were 38 instructions,
+        // measured, and a scalar test of the bits 10–20 more per ray than this
+        // (bunny rays, the whole query). |x| < ∞ is false for ±∞ and NaN; t_min
         // (may be −∞) and t_max (may be +∞) are masked out of it, and
         // t_min < t_max fails for a NaN t_min.
         let lo = Vec4::new(self.origin.x, self.origin.y, self.origin.z, self.t_min);

@@ -189,7 +189,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, CliError>>()?;
     let t = tally(&answers, rays.len());
     let judged = sample(&t.disagreeing, args.judge);
-    let judged_rays: Vec<lancer::Ray> = judged.iter().map(|&i| rays[i]).collect();
+    let judged_rays: Vec<(usize, lancer::Ray)> = judged.iter().map(|&i| (i, rays[i])).collect();
     let suite = Suite::from_rays("disagreements", "the rays on which the engines disagree", mesh, &judged_rays);
     let scores: Vec<(&str, SuiteScore)> = answers
         .iter()
@@ -229,12 +229,6 @@ fn percent(part: usize, whole: usize) -> f64 {
 /// engine: it depends on the rays only).
 fn decided(scores: &[(&str, SuiteScore)]) -> usize {
     scores.first().map_or(0, |(_, c)| c.scored)
-}
-
-/// The first defect, its ray named by its index in the ray file.
-fn first_defect(c: &SuiteScore, judged: &[usize]) -> Option<String> {
-    let (d, k) = (c.first_defect.as_ref()?, c.first_defect_ray?);
-    Some(d.replacen(&format!(": ray {k} "), &format!(": ray {} ", judged[k]), 1))
 }
 
 fn table(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&str, SuiteScore)]) -> String {
@@ -279,7 +273,7 @@ fn table(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&
         s.push('\n');
     }
     for (name, c) in scores {
-        if let Some(d) = first_defect(c, judged) {
+        if let Some(d) = &c.first_defect {
             let _ = writeln!(s, "- {name}: first defect: {d}");
         }
     }
@@ -324,8 +318,8 @@ fn json(args: &CompareArgs, n: usize, t: &Tally, judged: &[usize], scores: &[(&s
                 "defects": c.defects(),
                 "p99_ulps": c.p99_ulps,
                 "max_ulps": c.max_ulps,
-                "first_defect": first_defect(c, judged),
-                "first_defect_ray": c.first_defect_ray.map(|k| judged[k]),
+                "first_defect": c.first_defect,
+                "first_defect_ray": c.first_defect_ray,
             })
         })
         .collect();

@@ -424,8 +424,9 @@ impl WatertightRay {
 fn plane_t_at_most(t_min: f32, e: [f32; 3], ts: f32, det: f32, v: [[f32; 3]; 4]) -> bool {
     /// Half the least f32 subnormal: the absolute error of an underflowed product.
     const UNDER: f64 = 7.006_492_321_624_085e-46;
-    // The four rows' largest magnitudes in the lanes of one vector (a third of
-    // the instructions of twelve scalar abs/max, measured). Lane maxima equal
+    // The four rows' largest magnitudes in the lanes of one vector (15–18 fewer
+    // instructions per bunny bounce or shadow ray than twelve scalar abs/max,
+    // measured on the whole query). Lane maxima equal
     // the scalar ones: no value here is NaN (the caller's det and ts are
     // finite, and a NaN or infinite sheared coordinate or depth would have
     // made one of them NaN or infinite).

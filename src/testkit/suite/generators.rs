@@ -75,23 +75,30 @@ pub fn generate(name: &str, n: usize, seed: u64, offset: SpawnOffset) -> Option<
 
 impl Suite {
     /// A suite of the given rays on `mesh`, each with its reference (open geometry:
-    /// no aimed patches, no known origin triangles): what `lancer compare` scores
-    /// engines on where their answers to a ray file differ. Each reference is a
-    /// pass over every triangle, so this is meant for a subset of a ray file.
+    /// no aimed patches, no known origin triangles), each ray given with its
+    /// number in the file it comes from: what `lancer compare` scores engines on
+    /// where their answers to a ray file differ. Each reference is a pass over
+    /// every triangle, so this is meant for a subset of a ray file.
     ///
     /// ```
     /// use lancer::reference::Verdict;
     /// use lancer::testkit::suite::Suite;
     /// use lancer::{Ray, TriangleMesh, glam::Vec3};
     /// let mesh = TriangleMesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 2]]).unwrap();
-    /// let rays = [Ray::new(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z), Ray::new(Vec3::new(2.0, 2.0, 1.0), -Vec3::Z)];
+    /// let rays = [(7, Ray::new(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z)), (9, Ray::new(Vec3::new(2.0, 2.0, 1.0), -Vec3::Z))];
     /// let suite = Suite::from_rays("mine", "two rays", mesh, &rays);
+    /// assert_eq!(suite.numbers, [7, 9]);
     /// assert_eq!(suite.expected[0].reference.reference.verdict, Verdict::Hit);
     /// assert_eq!(suite.expected[1].reference.reference.verdict, Verdict::Miss);
     /// ```
-    pub fn from_rays(name: &'static str, description: &'static str, mesh: TriangleMesh, rays: &[Ray]) -> Suite {
-        let cases = rays.iter().map(|&ray| Case { ray, patch: None, origin_prim: None }).collect();
-        finish(name, description, mesh, cases, false)
+    pub fn from_rays(
+        name: &'static str,
+        description: &'static str,
+        mesh: TriangleMesh,
+        rays: &[(usize, Ray)],
+    ) -> Suite {
+        let cases = rays.iter().map(|&(_, ray)| Case { ray, patch: None, origin_prim: None }).collect();
+        Suite { numbers: rays.iter().map(|&(i, _)| i).collect(), ..finish(name, description, mesh, cases, false) }
     }
 }
 
@@ -144,7 +151,8 @@ fn finish(name: &'static str, description: &'static str, mesh: TriangleMesh, cas
         rays.push(c.ray);
         expected.push(Expected { reference: r, allowance, conditioning, origin_prim: c.origin_prim });
     }
-    Suite { name, description, mesh, rays, expected, closed }
+    let numbers = (0..rays.len()).collect();
+    Suite { name, description, mesh, rays, numbers, expected, closed }
 }
 
 /// The f32 allowance in t, in u of the distance from the origin to the hit

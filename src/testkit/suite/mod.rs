@@ -102,6 +102,9 @@ pub struct Suite {
     pub mesh: TriangleMesh,
     /// The rays.
     pub rays: Vec<Ray>,
+    /// Each ray's number in the ray file it was taken from ([`Suite::from_rays`]);
+    /// its index for a generated suite. Defects name rays by it.
+    pub numbers: Vec<usize>,
     /// The reference answers, one per ray.
     pub expected: Vec<Expected>,
     /// Whether the mesh is closed (a certain crossing missed is a *leak*).

@@ -47,7 +47,7 @@ pub struct SuiteScore {
     pub lancer_disagreements: u64,
     /// The first defect, described.
     pub first_defect: Option<String>,
-    /// The index in the suite of the ray of [`first_defect`](Self::first_defect).
+    /// The number ([`Suite::numbers`]) of the ray of [`first_defect`](Self::first_defect).
     pub first_defect_ray: Option<usize>,
 }
 
@@ -82,10 +82,11 @@ impl SuiteScore {
 
     fn defect(&mut self, what: &str, k: usize, suite: &Suite, got: impl core::fmt::Debug) {
         if self.first_defect.is_none() {
-            self.first_defect_ray = Some(k);
+            let number = suite.numbers[k];
+            self.first_defect_ray = Some(number);
             let e = &suite.expected[k];
             self.first_defect = Some(format!(
-                "{what}: ray {k} {:?}: engine {got:?}, reference {:?} t {} (prim {:?})",
+                "{what}: ray {number} {:?}: engine {got:?}, reference {:?} t {} (prim {:?})",
                 suite.rays[k], e.reference.reference.verdict, e.reference.reference.t, e.reference.prim
             ));
         }
