@@ -6,6 +6,7 @@
 //! hold every implementation to the same invariants (`tests/shape_invariants.rs`).
 
 pub(crate) mod axial;
+mod behind;
 mod bounding_sphere;
 mod box_clamp;
 mod cone;

@@ -48,7 +48,7 @@ macro_rules! with_axes {
 /// and is formed again in f64 (fuzzed: a sliver 10⁻⁴³ high seen at a grazing
 /// angle from 2·10⁻³ beside it was accepted on products of 10⁻⁴⁶ rounded to 0
 /// or to the least subnormal).
-const TINY: f32 = 7.888_609e-31;
+pub(super) const TINY: f32 = 7.888_609e-31;
 
 /// A ray prepared for the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug)]
@@ -61,7 +61,7 @@ pub struct WatertightRay {
     kz: usize,
     sx: f32,
     sy: f32,
-    sz: f32,
+    pub(super) sz: f32,
     /// Interval of the original ray.
     pub t_min: f32,
     /// Interval of the original ray.
@@ -235,17 +235,10 @@ impl WatertightRay {
         // Not with rescaled edge functions (their f32 bound does not apply), nor
         // with a subnormal 1/d_kz (its rounding is not relative), nor where the
         // depth sum overflowed (found in review: −∞ for a true sum 2·10¹¹ > 0).
-        if !rescaled && self.t_min > 0.0 && self.sz.is_normal() {
-            let z = depth.map(|d| self.sz * d);
-            let ts = e0 * z[0] + e1 * z[1] + e2 * z[2];
-            let (ts, dd) = if det < 0.0 { (-ts, -det) } else { (ts, det) };
-            // The f32 estimate first: most triangles a ray crosses are beyond t_min.
-            if ts <= self.t_min * dd && ts.is_finite() {
-                let sheared = [[ax, bx, cx], [ay, by, cy], z, depth];
-                if plane_t_at_most(self.t_min, [e0, e1, e2], ts, dd, sheared) {
-                    return None;
-                }
-            }
+        // (The leaves of the wide BVH take this refusal in SIMD lanes first:
+        // `behind.rs`.)
+        if !rescaled && self.refuses_behind() && self.ends_by_t_min(depth, sheared, [e0, e1, e2], det) {
+            return None;
         }
         // The hit's t ends clamped into the ray's slab interval with the triangle's
         // box (`hit_t`): where that interval is not empty and lies outside the
@@ -294,6 +287,22 @@ impl WatertightRay {
             return None;
         }
         Some((t, u, v))
+    }
+
+    /// [`decide`](Self::decide)'s early refusal, where
+    /// [`refuses_behind`](Self::refuses_behind) and the edge functions `e` (sum
+    /// `det`, finite and not 0) are not rescaled: whether the f32 estimate of the
+    /// plane t is at most t_min and [`plane_t_at_most`] shows the exact one is.
+    #[inline(always)]
+    pub(super) fn ends_by_t_min(&self, depth: [f32; 3], sheared: [f32; 6], e: [f32; 3], det: f32) -> bool {
+        let [ax, ay, bx, by, cx, cy] = sheared;
+        let z = depth.map(|d| self.sz * d);
+        let ts = e[0] * z[0] + e[1] * z[1] + e[2] * z[2];
+        let (ts, dd) = if det < 0.0 { (-ts, -det) } else { (ts, det) };
+        // The f32 estimate first: most triangles a ray crosses are beyond t_min.
+        ts <= self.t_min * dd
+            && ts.is_finite()
+            && plane_t_at_most(self.t_min, e, ts, dd, [[ax, bx, cx], [ay, by, cy], z, depth])
     }
 
     /// The watertight t, Σ baryᵢ·(vᵢ − o)_kz / d_kz, in f64: for depths that

@@ -7,8 +7,87 @@
 //! [`edges4`]: WatertightRay::edges4
 
 use super::WatertightRay;
+use super::behind::Lanes;
 use super::triangle4::{Coords4, Edges};
 use core::arch::x86_64::*;
+use core::ops::{Add, Mul, Sub};
+
+/// Eight AVX lanes for [`WatertightRay::refuse_behind`]. Made only in
+/// [`WatertightRay::refuse_behind8`], which runs only where the CPU has AVX;
+/// its operations are inlined there (each `#[inline(always)]` into that AVX
+/// function), so the intrinsics below run only there.
+#[derive(Clone, Copy)]
+struct F8(__m256);
+
+macro_rules! avx {
+    ($e:expr) => {
+        // SAFETY: an `F8` exists only inside `refuse_behind8`, on a CPU with AVX
+        // (see `F8`).
+        F8(unsafe { $e })
+    };
+}
+
+impl Add for F8 {
+    type Output = F8;
+    #[inline(always)]
+    fn add(self, o: F8) -> F8 {
+        avx!(_mm256_add_ps(self.0, o.0))
+    }
+}
+
+impl Sub for F8 {
+    type Output = F8;
+    #[inline(always)]
+    fn sub(self, o: F8) -> F8 {
+        avx!(_mm256_sub_ps(self.0, o.0))
+    }
+}
+
+impl Mul for F8 {
+    type Output = F8;
+    #[inline(always)]
+    fn mul(self, o: F8) -> F8 {
+        avx!(_mm256_mul_ps(self.0, o.0))
+    }
+}
+
+impl Lanes<8> for F8 {
+    #[inline(always)]
+    fn load(row: &[f32; 8]) -> F8 {
+        avx!(_mm256_loadu_ps(row.as_ptr()))
+    }
+    #[inline(always)]
+    fn splat(x: f32) -> F8 {
+        avx!(_mm256_set1_ps(x))
+    }
+    #[inline(always)]
+    fn abs(self) -> F8 {
+        avx!(_mm256_andnot_ps(_mm256_set1_ps(-0.0), self.0))
+    }
+    #[inline(always)]
+    fn max(self, o: F8) -> F8 {
+        avx!(_mm256_max_ps(self.0, o.0))
+    }
+    #[inline(always)]
+    fn min(self, o: F8) -> F8 {
+        avx!(_mm256_min_ps(self.0, o.0))
+    }
+    #[inline(always)]
+    fn negate_where_negative(self, sign: F8) -> F8 {
+        let neg = _mm256_cmp_ps::<_CMP_LT_OQ>;
+        avx!(_mm256_xor_ps(self.0, _mm256_and_ps(neg(sign.0, _mm256_setzero_ps()), _mm256_set1_ps(-0.0))))
+    }
+    #[inline(always)]
+    fn lt(self, o: F8) -> u32 {
+        // SAFETY: as in `avx!`.
+        unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, o.0)) as u32 }
+    }
+    #[inline(always)]
+    fn le(self, o: F8) -> u32 {
+        // SAFETY: as in `avx!`.
+        unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0)) as u32 }
+    }
+}
 
 impl WatertightRay {
     /// The edge functions of the triangles of the blocks `lo` (lanes 0–3) and
@@ -52,6 +131,14 @@ impl WatertightRay {
             e: [e0, e1, e2].map(lanes),
         };
         (mask, edges)
+    }
+
+    /// [`refuse_behind`](Self::refuse_behind) on the eight lanes of
+    /// [`edges8`](Self::edges8).
+    #[target_feature(enable = "avx")]
+    #[inline]
+    pub(crate) fn refuse_behind8(&self, kept: u32, e: &Edges<8>) -> u32 {
+        self.refuse_behind::<8, F8>(kept, e)
     }
 }
 
@@ -114,5 +201,36 @@ mod tests {
             kept += mask8.count_ones();
         }
         assert!(kept > 20_000, "the cases must keep lanes: {kept}");
+    }
+
+    /// The eight-lane refusal of two blocks is the four-lane refusal of each,
+    /// lane for lane (the same operations on the same values), on rays that
+    /// cross the triangles at and near t_min (`behind.rs`'s cases): a lane of
+    /// the wrong half, or an operation of the AVX lanes unlike `Vec4`'s, fails.
+    #[test]
+    fn the_eight_lane_refusal_is_two_four_lane_refusals() {
+        use super::super::behind::tests::{block, near_t_min};
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut rng = Pcg32::new(8, 5);
+        let mut refused = 0;
+        for _ in 0..50_000 {
+            let (ray, lo) = near_t_min(&mut rng);
+            let (_, hi) = near_t_min(&mut rng);
+            let Some(w) = WatertightRay::new(&ray) else { continue };
+            if !w.refuses_behind() {
+                continue;
+            }
+            let (lo, hi) = (block(&lo), block(&hi));
+            // SAFETY: AVX was detected above.
+            let (mask8, e8) = unsafe { w.edges8(&lo, &hi) };
+            let left8 = unsafe { w.refuse_behind8(mask8, &e8) };
+            let ((mask_lo, e_lo), (mask_hi, e_hi)) = (w.edges4(&lo), w.edges4(&hi));
+            let left4 = w.refuse_behind4(mask_lo, &e_lo) | w.refuse_behind4(mask_hi, &e_hi) << 4;
+            assert_eq!(left8, left4, "{w:?}");
+            refused += (mask8 & !left8).count_ones();
+        }
+        assert!(refused > 20_000, "the cases must be refused: {refused}");
     }
 }

@@ -304,7 +304,12 @@ fn leaf_hits<const ANY_HIT: bool, const EIGHT: bool>(
             // SAFETY: EIGHT is set only by the AVX traversal (`intersect_avx`,
             // `occluded_avx`), called only where the CPU has AVX.
             let (mask, edges) = unsafe { w.edges8(&lo.v, &hi.v) };
-            if kept_hits::<ANY_HIT, 8>(w, mask & live, &edges, |lane| if lane < 4 { lo } else { hi }, &mut found) {
+            let mut kept = mask & live;
+            if kept != 0 && w.refuses_behind() {
+                // SAFETY: as above.
+                kept = unsafe { w.refuse_behind8(kept, &edges) };
+            }
+            if kept_hits::<ANY_HIT, 8>(w, kept, &edges, |lane| if lane < 4 { lo } else { hi }, &mut found) {
                 return true;
             }
         }
@@ -314,7 +319,11 @@ fn leaf_hits<const ANY_HIT: bool, const EIGHT: bool>(
         left = left.saturating_sub(4);
         counters::prim_tests(live.count_ones());
         let (mask, edges) = w.edges4(&block.v);
-        if kept_hits::<ANY_HIT, 4>(w, mask & live, &edges, |_| block, &mut found) {
+        let mut kept = mask & live;
+        if kept != 0 && w.refuses_behind() {
+            kept = w.refuse_behind4(kept, &edges);
+        }
+        if kept_hits::<ANY_HIT, 4>(w, kept, &edges, |_| block, &mut found) {
             return true;
         }
     }
