@@ -6,7 +6,10 @@ use std::process::Command;
 
 #[test]
 fn every_accelerator_answers_the_same_rays_alike() {
-    let dir = std::env::temp_dir().join(format!("lancer-bench-test-{}", std::process::id()));
+    // Cargo's scratch directory for integration tests (under target/),
+    // so that runs leave nothing in the system's temporary directory.
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-bench-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/octahedron.obj");
     let (md, svg) = (dir.join("t.md"), dir.join("t.svg"));

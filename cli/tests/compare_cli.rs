@@ -12,7 +12,10 @@ fn lancer(args: &[&str]) -> Output {
 }
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("lancer-compare-{}-{name}", std::process::id()));
+    // Cargo's scratch directory for integration tests (under target/),
+    // so that runs leave nothing in the system's temporary directory.
+    let d =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-compare-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

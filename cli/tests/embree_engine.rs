@@ -12,7 +12,10 @@ fn lancer(args: &[&str]) -> Output {
 
 #[cfg(feature = "embree")]
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lancer-embree-test-{}", std::process::id()));
+    // Cargo's scratch directory for integration tests (under target/),
+    // so that runs leave nothing in the system's temporary directory.
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-embree-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

@@ -21,7 +21,10 @@ fn render(scene: &Path, threads: u32, out: &Path) -> serde_json::Value {
 
 #[test]
 fn one_and_two_threads_render_the_same_image() {
-    let dir = std::env::temp_dir().join(format!("lancer-render-test-{}", std::process::id()));
+    // Cargo's scratch directory for integration tests (under target/),
+    // so that runs leave nothing in the system's temporary directory.
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-render-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for scene in ["cornell_box.toml", "glass_and_mirror.toml", "soft_shadows.toml"] {
         let (a, b) = (dir.join("one.png"), dir.join("two.png"));

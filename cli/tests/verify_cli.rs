@@ -156,7 +156,10 @@ fn a_fixed_epsilon_origin_offset_self_hits() {
 
 #[test]
 fn the_markdown_report_and_the_table() {
-    let path = std::env::temp_dir().join(format!("lancer-verify-report-{}.md", std::process::id()));
+    // Cargo's scratch directory for integration tests (under target/),
+    // so that runs leave nothing in the system's temporary directory.
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("lancer-verify-report-{}.md", std::process::id()));
     let out = lancer(&[
         "verify",
         "--engine",
