@@ -861,3 +861,26 @@ fn refraction_with_a_huge_index_ratio_goes_straight_through() {
     let t = refract(Vec3::new(-0.0, 0.0, 1.0), Vec3::new(-0.0, -0.0, -1.0), 909805.75, 0.0018486329).unwrap();
     assert_eq!(t, Vec3::new(0.0, 0.0, 1.0));
 }
+
+/// `shapes` fuzz target, 300 s on 83854ba (`crash-50a6b64b…`): a disk of
+/// radius 10⁻⁴⁵ (the least subnormal) around 0 in the plane x = 0, and a ray
+/// from (−10⁻⁴⁵, −10⁻⁴⁵, 0) that meets the plane at t = 2·10⁻⁴³. The f32 plane
+/// point rounded onto the rim (its coordinates are multiples of 1.4·10⁻⁴⁵), so
+/// the radius test accepted a point that lies 2.1·10⁻⁴⁵ from the centre:
+/// 2.3·10⁶ box tolerances outside the disk's box (the ray passes beside it).
+/// The disk now clamps its t into its box as the polygons do (`t_in_box`).
+#[test]
+fn subnormal_disk_hits_are_clamped_into_their_box() {
+    let tiny = f32::from_bits(1);
+    let disk = Disk::new(Vec3::ZERO, Vec3::new(-1.0, 1.3685682e-16, -1.7546429e-15), tiny).unwrap();
+    let ray = Ray::with_interval(
+        Vec3::new(-tiny, -tiny, 0.0),
+        Vec3::new(0.007124756, -0.003011963, -0.003011963),
+        -0.0,
+        1.671875e-6,
+    );
+    assert_eq!(hit_in_box(&disk, &ray), None);
+    // A ray through the centre still hits.
+    let through = Ray::new(Vec3::new(-1.0, 0.0, 0.0), Vec3::X);
+    assert!(hit_in_box(&disk, &through).is_some());
+}

@@ -1,7 +1,7 @@
 //! The disk: a plane hit inside a radius.
 
 use super::Shape;
-use super::planar::{planar_spawn_error, ray_plane_t};
+use super::planar::{planar_spawn_error, ray_plane_t, t_in_box};
 use crate::float::atan2;
 use crate::{Aabb, Hit, Ray};
 use glam::Vec3;
@@ -48,7 +48,14 @@ impl Disk {
         // Squares in f64: in f32, r² overflows for r above ~1.8e19 (every plane hit
         // would count) and is subnormal below ~1e-19.
         let r = self.radius as f64;
-        (rel.as_dvec3().length_squared() <= r * r).then_some((t, rel))
+        if rel.as_dvec3().length_squared() > r * r {
+            return None;
+        }
+        // Clamped into the disk's box, as the polygons' t (`t_in_box`): the f32
+        // plane point rounds by u·|o + t·d|, or by a whole subnormal step for a
+        // disk of radius 10⁻⁴⁵, whose rim it then met though the ray passes
+        // beside the disk (fuzzed: 2.3·10⁶ box tolerances outside).
+        Some((t_in_box(ray, t, &self.bounds())?, rel))
     }
 }
 
