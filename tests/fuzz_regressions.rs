@@ -870,7 +870,7 @@ fn refraction_with_a_huge_index_ratio_goes_straight_through() {
 /// 2.3·10⁶ box tolerances outside the disk's box (the ray passes beside it).
 /// The disk now clamps its t into its box as the polygons do (`t_in_box`).
 #[test]
-fn subnormal_disk_hits_are_clamped_into_their_box() {
+fn disk_hits_are_clamped_into_their_box() {
     let tiny = f32::from_bits(1);
     let disk = Disk::new(Vec3::ZERO, Vec3::new(-1.0, 1.3685682e-16, -1.7546429e-15), tiny).unwrap();
     let ray = Ray::with_interval(
@@ -883,4 +883,13 @@ fn subnormal_disk_hits_are_clamped_into_their_box() {
     // A ray through the centre still hits.
     let through = Ray::new(Vec3::new(-1.0, 0.0, 0.0), Vec3::X);
     assert!(hit_in_box(&disk, &through).is_some());
+    // Found by the same target on the first form of that clamp
+    // (`crash-d41d4280…`): a ray nearly parallel to a disk's plane meets it at
+    // t = 3·10³⁵, its f32 plane point infinite and the projected radius NaN. The
+    // test read NaN as inside (`>` instead of `!(≤)`) and the clamp made it a hit.
+    let disk =
+        Disk::new(Vec3::new(1.8790962e-9, 0.0, 0.000667079), Vec3::new(0.0, 0.00024414063, 1.0), 0.0125).unwrap();
+    let ray =
+        Ray::new(Vec3::new(-0.010342455, -0.0070964103, 0.00062808435), Vec3::new(-1.2551271e25, 5.5639647e-37, 0.0));
+    assert_eq!(hit_in_box(&disk, &ray), None);
 }

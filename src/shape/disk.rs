@@ -48,7 +48,8 @@ impl Disk {
         // Squares in f64: in f32, r² overflows for r above ~1.8e19 (every plane hit
         // would count) and is subnormal below ~1e-19.
         let r = self.radius as f64;
-        if rel.as_dvec3().length_squared() > r * r {
+        // Not `>`: a NaN (a plane point beyond f32, 0·∞ in the projection) misses.
+        if !(rel.as_dvec3().length_squared() <= r * r) {
             return None;
         }
         // Clamped into the disk's box, as the polygons' t (`t_in_box`): the f32
