@@ -106,14 +106,19 @@ impl WatertightRay {
     /// margin 1 − 10⁻¹² by 1 − 2⁻²⁰. Each of its quantities is a sum of
     /// products of non-negative values in which every product holds a γ or the
     /// underflow term, so its exact value here is at least 7/6 of the one there.
-    /// Where one overflows, the comparisons fail and nothing is refused.
-    /// Otherwise its f32 value is at least (1 − 2⁻¹⁸) of its exact value: at
-    /// most 16 roundings deep, and each sum holds 2⁻¹²⁶, against which the
-    /// 2⁻¹⁵⁰ of a subnormal product is 2⁻²⁴. That exceeds the f64 bound's
-    /// value, its own rounding included (below 2⁻⁵⁰). So ddet here ≥ ddet there, likewise
-    /// dts, and then det > ddet and fl(ts + dts) ≤ fl(t_min·(det − ddet)·(1 −
-    /// 2⁻²⁰)) here imply the f64 comparisons there: the f32 roundings of the
-    /// final sum and products are below 2⁻²² relative, inside the margin.
+    /// Where dts or ddet overflows, the comparisons fail and nothing is
+    /// refused; where t_min·(det − ddet) does, fl(ts + dts) ≤ +∞ would hold for
+    /// any ts, so that lane is not refused either (found in review: t_min
+    /// 2.7·10¹⁰, det 1.5·10²⁸, a triangle the scalar test hits). Otherwise each
+    /// f32 value is at least (1 − 2⁻¹⁸) of its exact value: at most 17
+    /// roundings deep along any product, and each sum holds 2⁻¹²⁶, against
+    /// which the 2⁻¹⁵⁰ of a subnormal product is 2⁻²⁴. That exceeds the f64
+    /// bound's value, its own rounding included (below 2⁻⁴⁸). So ddet here ≥
+    /// ddet there, likewise dts, and then det > ddet and fl(ts + dts) ≤
+    /// fl(t_min·(det − ddet)·(1 − 2⁻²⁰)) here imply the f64 comparisons there:
+    /// the f32 roundings of the final sum and products are below 2⁻²²
+    /// relative, inside the margin, or, where t_min·(det − ddet) is subnormal,
+    /// 2⁻¹⁵⁰ absolute, inside dts here − dts there ≥ 6/7·2⁻¹²⁶.
     #[inline(always)]
     pub(crate) fn refuse_behind<const N: usize, L: Lanes<N>>(&self, kept: u32, e: &Edges<N>) -> u32 {
         debug_assert!(self.refuses_behind());
@@ -145,11 +150,13 @@ impl WatertightRay {
         let dy = g(6) * (y + two * zu) + under;
         // The scalar bound's sums, factored: x·dy + y·dx + dx·dy and
         // γ₃·E·Z + E·dz + Z·de + de·dz.
-        let de = two * (g(2) * x * y + x * dy + dx * (y + dy) + under);
+        let de = two * (g(2) * (x * y) + x * dy + dx * (y + dy) + under);
         let dz = g(4) * zs + under;
         let dts = six * (em * (g(3) * zs + dz) + de * (zs + dz) + under);
         let ddet = six * (g(2) * em + de);
-        let refused = candidates & ddet.lt(det) & (ts + dts).le(t_min * (det - ddet) * L::splat(MARGIN));
+        let bound = t_min * (det - ddet) * L::splat(MARGIN);
+        let finite = bound.lt(L::splat(f32::INFINITY));
+        let refused = candidates & ddet.lt(det) & finite & (ts + dts).le(bound);
         kept & !refused
     }
 
@@ -209,6 +216,135 @@ pub(crate) mod tests {
             [v0, v0 + a * size, v0 + b * size]
         });
         (Ray::with_interval(o, d, t_min, f32::INFINITY), tris)
+    }
+
+    /// Found in review: t_min·(det − ddet) overflowed f32 (t_min 2.7·10¹⁰, det
+    /// 1.5·10²⁸), so fl(ts + dts) ≤ +∞ refused a triangle the scalar test hits
+    /// at t = 2.688413·10¹⁰ (its f64 dts, 9·10⁴³, shows nothing).
+    #[test]
+    fn an_overflowed_bound_refuses_nothing() {
+        let v = |b: [u32; 3]| Vec3::from_array(b.map(f32::from_bits));
+        let tri = [
+            v([0xda36ca1c, 0x5a8e7b7b, 0xdc5c920a]),
+            v([0x56794fcb, 0xd601b2a0, 0x50cd675d]),
+            v([0xd685f88d, 0x560b60ec, 0x50c18283]),
+        ];
+        let ray = Ray::with_interval(
+            Vec3::ZERO,
+            v([0x3d53e85f, 0xbda63218, 0x3f800000]),
+            f32::from_bits(0x50c84d2f),
+            f32::INFINITY,
+        );
+        let w = WatertightRay::new(&ray).unwrap();
+        assert!(w.intersect(tri[0], tri[1], tri[2]).is_some());
+        let (kept, edges) = w.edges4(&block(&[tri; 4]));
+        assert_eq!(w.refuse_behind4(kept, &edges), kept);
+    }
+
+    /// An f32 over the whole range, log-uniform, either sign, sometimes 0 or
+    /// subnormal.
+    fn any_f32(rng: &mut Pcg32) -> f32 {
+        let sign = if rng.next_u32().is_multiple_of(2) { 1.0 } else { -1.0 };
+        sign * match rng.next_u32() % 32 {
+            0 => 0.0,
+            1 => f32::from_bits(rng.next_u32() % 0x0080_0000),
+            _ => f32::from_bits(rng.next_u32() % 0x7f80_0000),
+        }
+    }
+
+    /// The lane values themselves, not from triangles (after the review's
+    /// search): edge functions, depths and sheared coordinates of one lane
+    /// drawn around a common magnitude from 2⁻¹⁴⁰ to 2¹²⁰, any sz, and t_min
+    /// found by bisection at the least value where the lane is refused, then
+    /// its next 4 steps and the values around f32::MAX / det. At each, the
+    /// scalar early refusal must hold. Without the finiteness test it finds the
+    /// overflow of `an_overflowed_bound_refuses_nothing` (tried). (A bound with
+    /// γₙ for γₙ₊₁, which the argument does not cover, needs millions of cases
+    /// to be caught: the review's search, not this test.)
+    #[test]
+    fn refusal_thresholds_are_within_the_scalar_ones() {
+        use super::super::triangle4::Edges;
+        let mut rng = Pcg32::new(17, 9);
+        let (mut thresholds, mut checked) = (0, 0);
+        let pow2 = |rng: &mut Pcg32, lo: i32, hi: i32| scale(rng, lo, hi) as f64;
+        for _ in 0..16_000 {
+            let dz = any_f32(&mut rng).abs().max(1e-37);
+            let dir = Vec3::new(dz * (rng.next_f32() * 2.0 - 1.0), dz * (rng.next_f32() * 2.0 - 1.0), dz);
+            let Some(mut w) = WatertightRay::new(&Ray::with_interval(Vec3::ZERO, dir, 1.0, f32::INFINITY)) else {
+                continue;
+            };
+            if !w.sz.is_normal() {
+                continue;
+            }
+            let base = pow2(&mut rng, -126, 120) * f64::from(scale(&mut rng, -14, 1));
+            let spread = (rng.next_u32() % 40) as i32;
+            let mut e = Edges::<4> { sheared: [[0.0; 4]; 6], depth: [[0.0; 4]; 3], e: [[0.0; 4]; 3] };
+            for lane in 0..4 {
+                let mut near = |rng: &mut Pcg32, spread: i32| {
+                    if rng.next_u32().is_multiple_of(16) {
+                        any_f32(rng)
+                    } else {
+                        (base * pow2(rng, -spread, spread + 1) * (rng.next_f32() as f64 * 2.0 - 1.0)) as f32
+                    }
+                };
+                for k in 0..6 {
+                    e.sheared[k][lane] = near(&mut rng, spread);
+                }
+                let zb = pow2(&mut rng, -126, 127);
+                for k in 0..3 {
+                    e.depth[k][lane] = if rng.next_u32().is_multiple_of(8) {
+                        any_f32(&mut rng)
+                    } else {
+                        (zb * (1.0 + (rng.next_f32() as f64 * 2.0 - 1.0) * pow2(&mut rng, -30, 1))) as f32
+                    };
+                }
+                let sign = if rng.next_u32().is_multiple_of(2) { 1.0 } else { -1.0 };
+                let eb = pow2(&mut rng, -100, 127);
+                for k in 0..3 {
+                    let m = if rng.next_u32().is_multiple_of(8) {
+                        any_f32(&mut rng).abs()
+                    } else {
+                        (eb * pow2(&mut rng, -spread.min(30), 1) * rng.next_f32() as f64) as f32
+                    };
+                    e.e[k][lane] = sign * m;
+                }
+            }
+            for lane in 0..4 {
+                let refused = |w: &mut WatertightRay, bits: u32| {
+                    w.t_min = f32::from_bits(bits);
+                    w.refuse_behind4(1 << lane, &e) == 0
+                };
+                let (mut lo, mut hi) = (1u32, f32::MAX.to_bits());
+                if !refused(&mut w, hi) {
+                    continue;
+                }
+                if refused(&mut w, lo) {
+                    hi = lo;
+                }
+                while hi - lo > 1 {
+                    let mid = lo + (hi - lo) / 2;
+                    if refused(&mut w, mid) { hi = mid } else { lo = mid }
+                }
+                thresholds += 1;
+                let det = (e.e[0][lane] + e.e[1][lane] + e.e[2][lane]).abs();
+                let over = (f32::MAX / det).to_bits();
+                let near_max = [f32::MAX.to_bits(), over, over + 1, over + 2, over + 64];
+                for bits in (hi..hi + 4).chain(near_max).filter(|&b| b >= hi && b <= f32::MAX.to_bits()) {
+                    if !refused(&mut w, bits) {
+                        continue;
+                    }
+                    let ee = e.e.map(|x| x[lane]);
+                    let det = ee[0] + ee[1] + ee[2];
+                    let early = ee.iter().all(|x| x.abs() >= super::TINY)
+                        && det != 0.0
+                        && det.is_finite()
+                        && w.ends_by_t_min(e.depth.map(|d| d[lane]), e.sheared.map(|s| s[lane]), ee, det);
+                    assert!(early, "lane refused at t_min {bits:#010x}, not by the scalar test: {ee:?} sz {}", w.sz);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(thresholds > 2_500 && checked > 12_000, "the search must find thresholds: {thresholds}, {checked}");
     }
 
     pub(crate) fn block(tris: &[[Vec3; 3]; 4]) -> Coords4 {
