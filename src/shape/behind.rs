@@ -280,7 +280,7 @@ pub(crate) mod tests {
             let spread = (rng.next_u32() % 40) as i32;
             let mut e = Edges::<4> { sheared: [[0.0; 4]; 6], depth: [[0.0; 4]; 3], e: [[0.0; 4]; 3] };
             for lane in 0..4 {
-                let mut near = |rng: &mut Pcg32, spread: i32| {
+                let near = |rng: &mut Pcg32, spread: i32| {
                     if rng.next_u32().is_multiple_of(16) {
                         any_f32(rng)
                     } else {
