@@ -241,6 +241,18 @@ pub(crate) mod tests {
         assert_eq!(w.refuse_behind4(kept, &edges), kept);
     }
 
+    /// Whether the scalar remainder ([`WatertightRay::decide`]) takes its early
+    /// refusal for `lane` of `e`: not rescaled, det finite and not 0, and
+    /// `ends_by_t_min`.
+    fn takes_early(w: &WatertightRay, e: &super::Edges<4>, lane: usize) -> bool {
+        let ee = e.e.map(|x| x[lane]);
+        let det = ee[0] + ee[1] + ee[2];
+        ee.iter().all(|x| x.abs() >= super::TINY)
+            && det != 0.0
+            && det.is_finite()
+            && w.ends_by_t_min(e.depth.map(|d| d[lane]), e.sheared.map(|s| s[lane]), ee, det)
+    }
+
     /// An f32 over the whole range, log-uniform, either sign, sometimes 0 or
     /// subnormal.
     fn any_f32(rng: &mut Pcg32) -> f32 {
@@ -333,13 +345,12 @@ pub(crate) mod tests {
                     if !refused(&mut w, bits) {
                         continue;
                     }
-                    let ee = e.e.map(|x| x[lane]);
-                    let det = ee[0] + ee[1] + ee[2];
-                    let early = ee.iter().all(|x| x.abs() >= super::TINY)
-                        && det != 0.0
-                        && det.is_finite()
-                        && w.ends_by_t_min(e.depth.map(|d| d[lane]), e.sheared.map(|s| s[lane]), ee, det);
-                    assert!(early, "lane refused at t_min {bits:#010x}, not by the scalar test: {ee:?} sz {}", w.sz);
+                    assert!(
+                        takes_early(&w, &e, lane),
+                        "lane refused at t_min {bits:#010x}, not by the scalar test: {:?} sz {}",
+                        e.e.map(|x| x[lane]),
+                        w.sz
+                    );
                     checked += 1;
                 }
             }
@@ -381,12 +392,7 @@ pub(crate) mod tests {
                 if kept & (1 << lane) == 0 {
                     continue;
                 }
-                let e = edges.e.map(|e| e[lane]);
-                let det = e[0] + e[1] + e[2];
-                let scalar_early = e.iter().all(|e| e.abs() >= super::TINY)
-                    && det != 0.0
-                    && det.is_finite()
-                    && w.ends_by_t_min(edges.depth.map(|d| d[lane]), edges.sheared.map(|s| s[lane]), e, det);
+                let scalar_early = takes_early(&w, &edges, lane);
                 if left & (1 << lane) == 0 {
                     assert!(scalar_early, "lane {lane} refused, but not by the scalar test: {t:?} {w:?}");
                     assert_eq!(w.intersect(t[0], t[1], t[2]), None);
