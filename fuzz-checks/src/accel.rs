@@ -19,7 +19,10 @@ use lancer::glam::Vec3;
 use lancer::{Hit, MeshError, Ray, Triangle, TriangleMesh};
 
 /// At most this many triangles: enough for several tree levels at the default
-/// leaf size of 4, small enough for ~10⁴ executions per second.
+/// leaf size of 4. Each input builds all eight structures: about 7.5·10⁶
+/// instructions for one corpus input, the BSP's and the k-d tree's builds the
+/// largest parts (callgrind, 2026-12-25), so `cargo fuzz run -O accel` (with
+/// ASan) does about 40 executions per second.
 pub const MAX_TRIANGLES: usize = 96;
 
 /// Panics if an accelerator disagrees with brute force on a soup from `data`.
