@@ -1,6 +1,8 @@
 //! `lancer accuracy` run as a user runs it: the outputs it writes, the figures it
 //! prints, determinism of a seed, and one-line errors with exit status 2.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -9,12 +11,7 @@ fn lancer(args: &[&str]) -> Output {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir =
-        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-accuracy-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_dir("accuracy-test").join(name)
 }
 
 fn assert_one_line_error(out: &Output, needle: &str) {

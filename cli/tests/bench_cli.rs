@@ -1,16 +1,14 @@
 //! `lancer bench`: one cell per engine × mesh × ray kind, the same hit counts from
 //! every accelerator on the same rays, and the Markdown / SVG outputs.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
 #[test]
 fn every_accelerator_answers_the_same_rays_alike() {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir =
-        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-bench-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch_dir("bench-test");
     let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/octahedron.obj");
     let (md, svg) = (dir.join("t.md"), dir.join("t.svg"));
     let out = Command::new(env!("CARGO_BIN_EXE_lancer"))

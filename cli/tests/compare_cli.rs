@@ -1,6 +1,8 @@
 //! `lancer compare`: rays where answer files disagree are found and each file's
 //! wrong answers there are named by the f64 reference; bad input exits 2.
 
+mod common;
+
 use lancer::Ray;
 use lancer::glam::Vec3;
 use lancer::io::{HitRecord, encode_hits, encode_occlusion, encode_rays};
@@ -12,12 +14,7 @@ fn lancer(args: &[&str]) -> Output {
 }
 
 fn dir(name: &str) -> PathBuf {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let d =
-        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-compare-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir(&format!("compare-{name}"))
 }
 
 fn hit(t: f32, prim: u32) -> HitRecord {

@@ -2,6 +2,9 @@
 //! lancer (feature `embree`), and a build without the feature refuses it clearly.
 
 #[cfg(feature = "embree")]
+mod common;
+
+#[cfg(feature = "embree")]
 use lancer::io::decode_hits;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -12,12 +15,7 @@ fn lancer(args: &[&str]) -> Output {
 
 #[cfg(feature = "embree")]
 fn tmp(name: &str) -> PathBuf {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir =
-        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-embree-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_dir("embree-test").join(name)
 }
 
 #[cfg(not(feature = "embree"))]

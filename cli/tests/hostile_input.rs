@@ -1,6 +1,8 @@
 //! `lancer` on malformed and hostile files (docs/input-policy.md): every failure is
 //! one line on stderr naming the file (and line), exit status 2, never a panic.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -9,11 +11,7 @@ fn lancer(args: &[&str]) -> Output {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-hostile-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_dir("hostile").join(name)
 }
 
 fn fixture(name: &str) -> String {

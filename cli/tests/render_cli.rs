@@ -2,6 +2,8 @@
 //! threads (each pixel's samples come from its own random stream, tiles are
 //! independent), the summary counts the rays by kind, and the PNG is what was asked for.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -21,11 +23,7 @@ fn render(scene: &Path, threads: u32, out: &Path) -> serde_json::Value {
 
 #[test]
 fn one_and_two_threads_render_the_same_image() {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir =
-        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-render-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch_dir("render-test");
     for scene in ["cornell_box.toml", "glass_and_mirror.toml", "soft_shadows.toml"] {
         let (a, b) = (dir.join("one.png"), dir.join("two.png"));
         let s1 = render(&fixture(scene), 1, &a);

@@ -1,5 +1,7 @@
 //! `lancer trace`: the file contract and its errors, run as a user would run it.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -12,11 +14,7 @@ fn fixtures() -> PathBuf {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("lancer-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_dir("cli-test").join(name)
 }
 
 fn ray_record(o: [f32; 3], t_min: f32, d: [f32; 3], t_max: f32) -> Vec<u8> {

@@ -1,6 +1,8 @@
 //! `lancer verify`: lancer scores zero defects on every suite, the weakened engines
 //! are caught, engine and usage errors exit 2.
 
+mod common;
+
 use std::process::{Command, Output};
 
 fn lancer(args: &[&str]) -> Output {
@@ -156,10 +158,7 @@ fn a_fixed_epsilon_origin_offset_self_hits() {
 
 #[test]
 fn the_markdown_report_and_the_table() {
-    // Cargo's scratch directory for integration tests (under target/),
-    // so that runs leave nothing in the system's temporary directory.
-    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("lancer-verify-report-{}.md", std::process::id()));
+    let path = common::scratch_dir("verify-report").join("report.md");
     let out = lancer(&[
         "verify",
         "--engine",
