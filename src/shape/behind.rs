@@ -9,9 +9,10 @@
 //! estimate is formed lane by lane, and its error bound evaluated in f32 with
 //! its terms enlarged, so that a lane refused here is one the scalar remainder
 //! refuses: the answers are unchanged, bit for bit, only reached sooner.
-//! Measured (callgrind, whole query): bunny shadow rays 1210 → 1158
-//! instructions per ray, bounce rays 1252 → 1198; camera rays (t_min = 0, not
-//! refused) 531 → 547, from the code around it.
+//! Measured (callgrind, whole query, with the overflow test of df257b6):
+//! bunny shadow rays 1210 → 1161 instructions per ray, bounce rays
+//! 1252 → 1204; camera rays (t_min = 0, not refused) 531 → 546, from the code
+//! around it.
 
 use super::WatertightRay;
 use super::triangle::TINY;
@@ -373,8 +374,9 @@ pub(crate) mod tests {
     /// Every lane the refusal drops is one the scalar remainder's early refusal
     /// takes (so the answers cannot change), and nearly all of those on the
     /// triangle the ray leaves from: on rays that cross triangles at and near
-    /// t_min, from 2⁻²⁰ to 2²⁰ in scale. The near cases reach the scalar test, where a bound too small
-    /// (tried: without its error terms) drops lanes the scalar test keeps.
+    /// t_min, from 2⁻²⁰ to 2²⁰ in scale. The near cases reach the scalar test,
+    /// where a bound too small (tried: without its error terms) drops lanes the
+    /// scalar test keeps.
     #[test]
     fn a_lane_refused_is_a_lane_the_scalar_test_refuses() {
         let mut rng = Pcg32::new(11, 3);
