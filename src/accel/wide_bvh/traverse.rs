@@ -611,6 +611,31 @@ fn any_hit<const EIGHT: bool>(blocks: &[Tri4], first: u32, count: u32, w: &mut W
     leaf_hits::<true, EIGHT>(blocks, first, count, w, |_, _, _| true)
 }
 
+/// Asks for node `i` to be brought into the cache while the rest of its
+/// parent's children are tested: an occlusion query pops the nodes it pushed in
+/// lane order, soon after, not after a nearer subtree as the closest-hit query
+/// does. Its whole node (256 bytes, four lines, at 8 wide). Measured, the same
+/// binary switching it per pass (20 passes alternated, median ratio of speed):
+/// bunny shadow rays 1.05–1.06× (69 451 triangles, 4.8 MiB of tree: most node
+/// loads miss the cache), the small meshes ±2% (teapot, spot, `cornell_box`);
+/// in the closest-hit query it gave bunny bounce rays +1% and the small meshes'
+/// bounce rays −2 to −3% (not kept).
+#[inline(always)]
+fn prefetch_node<const W: usize>(nodes: &[Node<W>], i: u32) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let node = nodes.as_ptr().wrapping_add(i as usize).cast::<i8>();
+        for line in 0..core::mem::size_of::<Node<W>>().div_ceil(64) {
+            // SAFETY: a prefetch never faults, whatever the address (this one is
+            // in the slice: `i` is a pushed child).
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(node.wrapping_add(64 * line)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (nodes, i);
+}
+
 /// Whether any triangle below the root `nodes[0]` is hit (children in lane order:
 /// the first hit ends the query, so ordering would cost without paying). As in
 /// [`closest`], the watertight ray is formed at the first leaf.
@@ -636,6 +661,7 @@ fn any_below<const W: usize, const EIGHT: bool>(
             }
             mask &= mask - 1;
             stack.set(sp, n.child[lane]);
+            prefetch_node(nodes, n.child[lane]);
             sp += 1;
         }
         if sp == 0 {
@@ -653,6 +679,7 @@ fn any_below<const W: usize, const EIGHT: bool>(
             mask &= mask - 1;
             if n.count[lane] == 0 {
                 stack.set(sp, n.child[lane]);
+                prefetch_node(nodes, n.child[lane]);
                 sp += 1;
             } else if any_hit::<EIGHT>(blocks, n.child[lane], n.count[lane], &mut w) {
                 return true;
