@@ -84,6 +84,14 @@ impl<const W: usize> Collapser<'_, W> {
         let nodes = Vec::with_capacity(2 * binary.len() / W + 1);
         let mut c = Collapser::<W> { binary, nodes, leaves, blocks: 0, stats };
         c.node(0, 0);
+        // The traversal reads inner children without a bounds check
+        // (`traverse::node`): every one is an index `node` returned, that of a
+        // node it pushed; checked once per build all the same (O(nodes)).
+        let len = c.nodes.len();
+        assert!(
+            c.nodes.iter().all(|n| (0..W).all(|j| n.count[j] != 0 || (n.child[j] as usize) < len)),
+            "an inner child beyond the nodes"
+        );
         c.nodes
     }
 

@@ -113,7 +113,9 @@ impl Slab4 {
                 b = Vec4::select(b.cmplt(Vec4::ZERO), b, Vec4::INFINITY);
             }
             tn = tn.max(a);
-            tf = tf.min(b);
+            // min(+∞, b) is b, NaN too (minps answers its second operand then):
+            // the first axis's far distances are tf themselves.
+            tf = if axis == 0 { b } else { tf.min(b) };
         }
         // Negative far distances (t_min < 0) are padded toward +∞ (see `SlabRay`).
         // Where t_min ≥ 0 (the common copy), a lane with tf < 0 is refused
@@ -132,7 +134,11 @@ impl Slab4 {
 /// A node's box test for a ray: entry distances of its `W` children and the mask
 /// of those entered before `t_max`.
 trait Lanes<const W: usize> {
-    fn test(&self, node: &Node<W>, t_max: f32) -> ([f32; W], u32);
+    /// The entry distances, as the test leaves them (in a register for AVX):
+    /// read as an array only where two or more children are hit, so the
+    /// single-child descent stores none.
+    type Dist: Copy + Into<[f32; W]>;
+    fn test(&self, node: &Node<W>, t_max: f32) -> (Self::Dist, u32);
 }
 
 /// The SSE test ([`Slab4::test`]), `SPECIAL` for rays with parallel or tiny
@@ -140,6 +146,7 @@ trait Lanes<const W: usize> {
 struct Sse<'a, const SPECIAL: bool>(&'a Slab4);
 
 impl<const W: usize, const SPECIAL: bool> Lanes<W> for Sse<'_, SPECIAL> {
+    type Dist = [f32; W];
     #[inline(always)]
     fn test(&self, node: &Node<W>, t_max: f32) -> ([f32; W], u32) {
         self.0.test::<W, SPECIAL>(node, t_max)
@@ -185,7 +192,7 @@ mod avx {
 
         #[target_feature(enable = "avx")]
         #[inline]
-        fn test8(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
+        fn test8(&self, node: &Node<8>, t_max: f32) -> (Dist8, u32) {
             // SAFETY: [f32; 8] and __m256 have the same size and any bits are valid.
             let row = |r: usize| unsafe { core::mem::transmute::<[f32; 8], __m256>(node.bounds[r]) };
             // SAFETY: `near` and `far` are offsets of whole rows (below 6·ROW) of
@@ -212,8 +219,10 @@ mod avx {
                     b = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), b, _mm256_cmp_ps::<_CMP_LT_OQ>(b, zero));
                 }
                 // glam's max/min are minps/maxps with the same operand order.
+                // The first axis's far distance is tf itself: min(+∞, b) is b,
+                // NaN too (minps answers its second operand then).
                 tn = _mm256_max_ps(tn, a);
-                tf = _mm256_min_ps(tf, b);
+                tf = if axis == 0 { b } else { _mm256_min_ps(tf, b) };
             }
             let pad = if SPECIAL {
                 let neg = _mm256_cmp_ps::<_CMP_LT_OQ>(tf, _mm256_setzero_ps());
@@ -223,14 +232,26 @@ mod avx {
             };
             let tf = _mm256_min_ps(_mm256_mul_ps(tf, pad), _mm256_set1_ps(t_max));
             let hit = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, tf)) as u32 & inside;
-            // SAFETY: as above.
-            (unsafe { core::mem::transmute::<__m256, [f32; 8]>(tn) }, hit)
+            (Dist8(tn), hit)
+        }
+    }
+
+    /// Eight entry distances in an AVX register.
+    #[derive(Clone, Copy)]
+    pub(super) struct Dist8(__m256);
+
+    impl From<Dist8> for [f32; 8] {
+        #[inline(always)]
+        fn from(d: Dist8) -> [f32; 8] {
+            // SAFETY: [f32; 8] and __m256 have the same size and any bits are valid.
+            unsafe { core::mem::transmute::<__m256, [f32; 8]>(d.0) }
         }
     }
 
     impl<const SPECIAL: bool> Lanes<8> for Avx<SPECIAL> {
+        type Dist = Dist8;
         #[inline(always)]
-        fn test(&self, node: &Node<8>, t_max: f32) -> ([f32; 8], u32) {
+        fn test(&self, node: &Node<8>, t_max: f32) -> (Dist8, u32) {
             // SAFETY: an `Avx` is made only by `new`, itself only called where AVX
             // was detected (see `intersect_avx`, `occluded_avx`), so the CPU has AVX.
             unsafe { self.test8(node, t_max) }
@@ -344,6 +365,17 @@ fn test_leaf<const EIGHT: bool>(
         *best = Some(RawHit { t, u, v, prim });
         false
     });
+}
+
+/// Node `i`, an inner child of a node of `nodes` (or the root of a tree that
+/// has nodes), without the bounds check.
+#[inline(always)]
+fn node<const W: usize>(nodes: &[Node<W>], i: u32) -> &Node<W> {
+    debug_assert!((i as usize) < nodes.len());
+    // SAFETY: `i` is 0 (the traversals return first where `nodes` is empty) or
+    // an inner child's index, each below `nodes.len()`: the collapse makes them
+    // so and asserts it at every build (`Collapser::run`).
+    unsafe { nodes.get_unchecked(i as usize) }
 }
 
 /// A pushed subtree: (child, count, entry distance).
@@ -472,10 +504,10 @@ fn closest<const W: usize, const EIGHT: bool>(
     // Down to the first leaf without the watertight ray; t_max is the ray's.
     while count == 0 {
         counters::node_visit();
-        let n = &nodes[child as usize];
+        let n = node(nodes, child);
         let (tn, mask) = lanes.test(n, ray.t_max);
         (child, count) =
-            if mask != 0 { enter(n, &tn, mask, &mut stack, &mut sp) } else { pop(&stack, &mut sp, ray.t_max)? };
+            if mask != 0 { enter(n, tn, mask, &mut stack, &mut sp) } else { pop(&stack, &mut sp, ray.t_max)? };
     }
     // `new` also rejects an invalid ray, which the box tests may have let in
     // (a zero direction lies in every slab that holds its origin).
@@ -484,10 +516,10 @@ fn closest<const W: usize, const EIGHT: bool>(
     loop {
         if count == 0 {
             counters::node_visit();
-            let n = &nodes[child as usize];
+            let n = node(nodes, child);
             let (tn, mask) = lanes.test(n, w.t_max);
             if mask != 0 {
-                (child, count) = enter(n, &tn, mask, &mut stack, &mut sp);
+                (child, count) = enter(n, tn, mask, &mut stack, &mut sp);
                 continue;
             }
         } else {
@@ -518,7 +550,7 @@ fn pop(stack: &Stack<Entry>, sp: &mut usize, t_max: f32) -> Option<(u32, u32)> {
 #[inline(always)]
 fn enter<const W: usize>(
     n: &Node<W>,
-    tn: &[f32; W],
+    tn: impl Into<[f32; W]>,
     mut mask: u32,
     stack: &mut Stack<Entry>,
     sp: &mut usize,
@@ -530,6 +562,7 @@ fn enter<const W: usize>(
     if mask == 0 {
         return (n.child[a], n.count[a]);
     }
+    let tn: [f32; W] = tn.into();
     let b = mask.trailing_zeros() as usize;
     mask &= mask - 1;
     let (ea, eb) = ((n.child[a], n.count[a], tn[a]), (n.child[b], n.count[b], tn[b]));
@@ -669,7 +702,7 @@ fn any_below<const W: usize, const EIGHT: bool>(
         }
         sp -= 1;
         counters::node_visit();
-        n = &nodes[stack.get(sp) as usize];
+        n = node(nodes, stack.get(sp));
         mask = lanes.test(n, ray.t_max).1;
     }
     let Some(mut w) = WatertightRay::new(ray) else { return false };
@@ -690,7 +723,7 @@ fn any_below<const W: usize, const EIGHT: bool>(
         }
         sp -= 1;
         counters::node_visit();
-        n = &nodes[stack.get(sp) as usize];
+        n = node(nodes, stack.get(sp));
         mask = lanes.test(n, ray.t_max).1;
     }
 }
@@ -758,9 +791,10 @@ mod tests {
                 (Sse::<false>(&slab).test(&node, t_max), unsafe { avx::Avx::<false>::new(&slab) }.test(&node, t_max))
             };
             assert_eq!(want.1, got.1, "mask: {ray:?} {node:?}");
-            for lane in 0..8 {
+            let got_t: [f32; 8] = got.0.into();
+            for (lane, (w, g)) in want.0.iter().zip(got_t).enumerate() {
                 if want.1 & (1 << lane) != 0 {
-                    assert_eq!(want.0[lane].to_bits(), got.0[lane].to_bits(), "lane {lane}: {ray:?} {node:?}");
+                    assert_eq!(w.to_bits(), g.to_bits(), "lane {lane}: {ray:?} {node:?}");
                 }
             }
             entered += want.1.count_ones();
