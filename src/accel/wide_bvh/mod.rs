@@ -27,9 +27,12 @@ use alloc::vec::Vec;
 /// `bounds` rows: lo_x, hi_x, lo_y, hi_y, lo_z, hi_z. A child is an inner node
 /// (`count == 0`, `child` = node index), a leaf (`count` triangles from
 /// `child`), or unused (`count == EMPTY`, an empty box that no ray enters).
-/// 128 bytes (two cache lines) for W = 4, 256 for W = 8.
+/// 128 bytes (two cache lines) for W = 4, 256 (four) for W = 8, aligned to a
+/// line so that a node spans no more (the occlusion query prefetches whole
+/// nodes: `traverse::prefetch_node`; 32-byte alignment let large trees start
+/// at 32 mod 64, found in review; no change in speed measured either way).
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 pub(crate) struct Node<const W: usize> {
     pub bounds: [[f32; W]; 6],
     pub child: [u32; W],
@@ -103,6 +106,9 @@ const PAIRED_BLOCK_COST: f32 = 0.25;
 /// The wide BVH over a triangle mesh.
 #[derive(Clone, Debug)]
 pub struct WideBvh {
+    /// Every inner child's index (`count == 0`) is below the length: the
+    /// traversal reads them unchecked (`traverse::node`). Only the collapse
+    /// makes nodes, and it asserts this (`Collapser::run`).
     pub(crate) nodes: Nodes,
     pub(crate) blocks: Vec<Tri4>,
     /// The root when the tree is a single leaf (`nodes` empty): (first block, count).

@@ -113,8 +113,8 @@ impl Slab4 {
                 b = Vec4::select(b.cmplt(Vec4::ZERO), b, Vec4::INFINITY);
             }
             tn = tn.max(a);
-            // min(+∞, b) is b, NaN too (minps answers its second operand then):
-            // the first axis's far distances are tf themselves.
+            // min(+∞, b) is b, NaN too (glam's min is `self < rhs ? self : rhs`
+            // on every backend): the first axis's far distances are tf themselves.
             tf = if axis == 0 { b } else { tf.min(b) };
         }
         // Negative far distances (t_min < 0) are padded toward +∞ (see `SlabRay`).
@@ -135,8 +135,8 @@ impl Slab4 {
 /// of those entered before `t_max`.
 trait Lanes<const W: usize> {
     /// The entry distances, as the test leaves them (in a register for AVX):
-    /// read as an array only where two or more children are hit, so the
-    /// single-child descent stores none.
+    /// read as an array only where two or more children are hit, so the AVX
+    /// single-child descent stores none (the SSE test writes its array).
     type Dist: Copy + Into<[f32; W]>;
     fn test(&self, node: &Node<W>, t_max: f32) -> (Self::Dist, u32);
 }
@@ -220,7 +220,7 @@ mod avx {
                 }
                 // glam's max/min are minps/maxps with the same operand order.
                 // The first axis's far distance is tf itself: min(+∞, b) is b,
-                // NaN too (minps answers its second operand then).
+                // NaN too (minps is `a < b ? a : b`).
                 tn = _mm256_max_ps(tn, a);
                 tf = if axis == 0 { b } else { _mm256_min_ps(tf, b) };
             }
@@ -479,7 +479,8 @@ fn occluded_avx(nodes: &[Node<8>], blocks: &[Tri4], ray: &Ray) -> bool {
     }
 }
 
-/// The closest hit below the root `nodes[0]`.
+/// The closest hit below the root `nodes[0]` (`nodes` not empty: the root is
+/// read unchecked, as every inner child, see [`node`]).
 ///
 /// Children are entered nearest first, ties in lane order; a node with one child
 /// hit goes straight down, with two pushes the farther, with more puts each at
@@ -644,15 +645,18 @@ fn any_hit<const EIGHT: bool>(blocks: &[Tri4], first: u32, count: u32, w: &mut W
     leaf_hits::<true, EIGHT>(blocks, first, count, w, |_, _, _| true)
 }
 
-/// Asks for node `i` to be brought into the cache while the rest of its
-/// parent's children are tested: an occlusion query pops the nodes it pushed in
-/// lane order, soon after, not after a nearer subtree as the closest-hit query
-/// does. Its whole node (256 bytes, four lines, at 8 wide). Measured, the same
-/// binary switching it per pass (20 passes alternated, median ratio of speed):
-/// bunny shadow rays 1.05–1.06× (69 451 triangles, 4.8 MiB of tree: most node
-/// loads miss the cache), the small meshes ±2% (teapot, spot, `cornell_box`);
-/// in the closest-hit query it gave bunny bounce rays +1% and the small meshes'
-/// bounce rays −2 to −3% (not kept).
+/// Asks for node `i`, just pushed by the occlusion query, to be brought into
+/// the cache, all four lines of it at 8 wide. The stack is last in, first out:
+/// the last child pushed is popped once its parent's remaining lanes (leaves
+/// among them) are done, the others after that child's subtree, which an
+/// occlusion query, in lane order and without sorting, often leaves early.
+/// Measured, the same binary switching it per pass (20 passes alternated,
+/// median ratio of speed): bunny shadow rays 1.05–1.06× (69 451 triangles,
+/// 4.8 MiB of tree: most node loads miss the cache), the small meshes ±2%
+/// (teapot, spot, `cornell_box`). Not kept: skipping the child popped next
+/// (2–3.5% slower: its load starts earlier so); the same prefetch in the
+/// closest-hit query (bunny bounce rays +1%, the small meshes' −2 to −3%), or
+/// of the entry below the one popped (−1 to −2.6%).
 #[inline(always)]
 fn prefetch_node<const W: usize>(nodes: &[Node<W>], i: u32) {
     #[cfg(target_arch = "x86_64")]
