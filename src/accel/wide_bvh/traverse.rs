@@ -654,9 +654,9 @@ fn any_hit<const EIGHT: bool>(blocks: &[Tri4], first: u32, count: u32, w: &mut W
 /// median ratio of speed): bunny shadow rays 1.05–1.06× (69 451 triangles,
 /// 4.8 MiB of tree: most node loads miss the cache), the small meshes ±2%
 /// (teapot, spot, `cornell_box`). Not kept: skipping the child popped next
-/// (2–3.5% slower: its load starts earlier so); the same prefetch in the
+/// (1–3.5% slower: its load starts earlier so); the same prefetch in the
 /// closest-hit query (bunny bounce rays +1%, the small meshes' −2 to −3%), or
-/// of the entry below the one popped (−1 to −2.6%).
+/// of the entry below the one popped (0 to −2.6%).
 #[inline(always)]
 fn prefetch_node<const W: usize>(nodes: &[Node<W>], i: u32) {
     #[cfg(target_arch = "x86_64")]
