@@ -735,6 +735,7 @@ fn any_below<const W: usize, const EIGHT: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Aabb;
     use crate::accel::test_rng::Rng;
     use crate::accel::{Accel, BvhConfig};
     use crate::procedural;
@@ -766,6 +767,53 @@ mod tests {
             }
         }
         n
+    }
+
+    /// Both copies of the SIMD box test agree with the scalar conservative slab
+    /// test (`SlabRay::intersect`, the binary BVH's) lane by lane: the same mask
+    /// and, where a box is entered, the same entry distance, for rays with zero,
+    /// tiny and huge direction components and t_min < 0, 0 or > 0. (A test of
+    /// each copy against the other would miss a change made to both.)
+    #[test]
+    fn the_box_test_is_the_slab_test() {
+        let mut rng = Rng(11);
+        let (mut checked, mut entered) = (0, 0);
+        for _ in 0..100_000 {
+            let node = random_node(&mut rng);
+            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
+            let d = Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng));
+            let t_min = [0.0, -0.0, 1e-4, 0.5, -1e-4, -2.0, f32::NEG_INFINITY][(rng.next() % 7) as usize];
+            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
+            let ray = Ray::with_interval(o, d, t_min, t_max);
+            if !ray.is_valid() {
+                continue;
+            }
+            let slab = Slab4::new(&ray);
+            let (tn, mask) = if slab.special {
+                Sse::<true>(&slab).test(&node, t_max)
+            } else {
+                Sse::<false>(&slab).test(&node, t_max)
+            };
+            let reference = SlabRay::new(&ray);
+            for (lane, &t) in tn.iter().enumerate() {
+                let b = Aabb {
+                    min: Vec3::new(node.bounds[0][lane], node.bounds[2][lane], node.bounds[4][lane]),
+                    max: Vec3::new(node.bounds[1][lane], node.bounds[3][lane], node.bounds[5][lane]),
+                };
+                if b.is_empty() {
+                    assert_eq!(mask & (1 << lane), 0, "an empty box entered: {ray:?} {b:?}");
+                    continue;
+                }
+                checked += 1;
+                let want = reference.intersect(&b, t_min, t_max);
+                assert_eq!(mask & (1 << lane) != 0, want.is_some(), "lane {lane}: {ray:?} {b:?}");
+                if let Some((enter, _)) = want {
+                    assert_eq!(t, enter, "lane {lane}: {ray:?} {b:?}");
+                    entered += 1;
+                }
+            }
+        }
+        assert!(checked > 300_000 && entered > 15_000, "{checked} boxes, {entered} entered");
     }
 
     /// The AVX test of an 8-wide node gives the SSE test's mask and, in the lanes it
