@@ -769,6 +769,16 @@ mod tests {
         n
     }
 
+    /// A ray from a point of [−3, 3]³ along `dir(rng)`, its t_min one of
+    /// `t_mins`, its t_max +∞ or in [0, 5) (drawn in that order).
+    fn random_ray(rng: &mut Rng, dir: impl FnOnce(&mut Rng) -> Vec3, t_mins: &[f32]) -> Ray {
+        let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
+        let d = dir(rng);
+        let t_min = t_mins[(rng.next() % t_mins.len() as u64) as usize];
+        let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
+        Ray::with_interval(o, d, t_min, t_max)
+    }
+
     /// Both copies of the SIMD box test agree with the scalar conservative slab
     /// test (`SlabRay::intersect`, the binary BVH's) lane by lane: the same mask
     /// and, where a box is entered, the same entry distance, for rays with zero,
@@ -780,11 +790,9 @@ mod tests {
         let (mut checked, mut entered) = (0, 0);
         for _ in 0..100_000 {
             let node = random_node(&mut rng);
-            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
-            let d = Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng));
-            let t_min = [0.0, -0.0, 1e-4, 0.5, -1e-4, -2.0, f32::NEG_INFINITY][(rng.next() % 7) as usize];
-            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
-            let ray = Ray::with_interval(o, d, t_min, t_max);
+            let t_mins = [0.0, -0.0, 1e-4, 0.5, -1e-4, -2.0, f32::NEG_INFINITY];
+            let ray = random_ray(&mut rng, |r| Vec3::new(component(r), component(r), component(r)), &t_mins);
+            let (t_min, t_max) = (ray.t_min, ray.t_max);
             if !ray.is_valid() {
                 continue;
             }
@@ -827,11 +835,9 @@ mod tests {
         let mut entered = 0;
         for _ in 0..200_000 {
             let node = random_node(&mut rng);
-            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
-            let d = Vec3::new(component(&mut rng), component(&mut rng), component(&mut rng));
-            let t_min = if rng.next().is_multiple_of(4) { f32::NEG_INFINITY } else { 0.0 };
-            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
-            let ray = Ray::with_interval(o, d, t_min, t_max);
+            let t_mins = [f32::NEG_INFINITY, 0.0, 0.0, 0.0];
+            let ray = random_ray(&mut rng, |r| Vec3::new(component(r), component(r), component(r)), &t_mins);
+            let t_max = ray.t_max;
             if !ray.is_valid() {
                 continue;
             }
@@ -863,11 +869,10 @@ mod tests {
         let (mut entered, mut behind) = (0, 0);
         for _ in 0..200_000 {
             let node = random_node(&mut rng);
-            let o = Vec3::new(rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0), rng.f32(-3.0, 3.0));
-            let d = Vec3::new(rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0), rng.f32(-2.0, 2.0));
-            let t_min = [0.0, -0.0, 1e-4, 1e-40, -1e-4, -1e-40, f32::NEG_INFINITY][(rng.next() % 7) as usize];
-            let t_max = if rng.next().is_multiple_of(2) { f32::INFINITY } else { rng.f32(0.0, 5.0) };
-            let ray = Ray::with_interval(o, d, t_min, t_max);
+            let t_mins = [0.0, -0.0, 1e-4, 1e-40, -1e-4, -1e-40, f32::NEG_INFINITY];
+            let ray =
+                random_ray(&mut rng, |r| Vec3::new(r.f32(-2.0, 2.0), r.f32(-2.0, 2.0), r.f32(-2.0, 2.0)), &t_mins);
+            let (o, d, t_min, t_max) = (ray.origin, ray.dir, ray.t_min, ray.t_max);
             let slab = Slab4::new(&ray);
             // t_min < 0 takes the special copy (its negative far distances are padded
             // the other way).
