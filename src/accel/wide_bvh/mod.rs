@@ -30,7 +30,8 @@ use alloc::vec::Vec;
 /// 128 bytes (two cache lines) for W = 4, 256 (four) for W = 8, aligned to a
 /// line so that a node spans no more (the occlusion query prefetches whole
 /// nodes: `traverse::prefetch_node`; 32-byte alignment let large trees start
-/// at 32 mod 64, found in review; no change in speed measured either way).
+/// at 32 mod 64, found in review; no clear change in speed in an A/B: within
+/// ±4%, docs/accel.md).
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Node<const W: usize> {
